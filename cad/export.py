@@ -10,7 +10,12 @@
                 "side_connector_offset_mm", "hinge_height_mm", "hinge_origin_mm",
                 "hinge_axis", "connectors": {...}, "screw_count", "servo_mass_g", ...},
      "collision": {"lower": [files], "upper": [files]},
-     "visual": {"lower": file, "servo": file, "upper-<horn>": file}, "material": {...}}
+     "visual": {"lower": file, "servo": file, "upper-<horn>": file}, "material": {...},
+     "fasteners": [{"name", "kind", "size", "length_mm", "head_diameter_mm",
+                    "head_height_mm", "link", "origin_mm", "axis", "self_tapping",
+                    "nut": {...} | null, "washer": {...} | null, "connector"?}],
+     "fastener_checks": [{"name", "role", "rule", "engaged_mm", "own_overlap_mm3",
+                          "swept_overlap_mm3", "swept_gap_mm"}]}
 
 ``bbox_mm`` is measured in assembly pose; ``print_bbox_mm`` as placed on the bed.
 """
@@ -28,6 +33,7 @@ from manifold3d import Manifold
 from hormodular.cad import parts
 from hormodular.cad.checks import measure, require_printable, require_servo_fit
 from hormodular.cad.errors import PrintabilityError
+from hormodular.cad.fasteners import fastener_solid
 from hormodular.cad.layout import MIN_WALL_MM, PLA_DENSITY_G_CM3, PRINT_SOLID_FRACTION
 from hormodular.cad.module import CONNECTOR_NAMES, REPYModule
 from hormodular.cad.pcb import Pcb
@@ -123,8 +129,10 @@ def build_parts(
             files[file] = stl_bytes(mesh)
             collision[link].append(file)
 
+    plan = module.fastener_plan
+    hardware = [to_trimesh(fastener_solid(f)) for f in plan.fasteners if f.connector is None]
     assembly = trimesh.util.concatenate(
-        [module.lower_mesh(), module.upper_mesh(), module.servo_placeholder()]
+        [module.lower_mesh(), module.upper_mesh(), module.servo_placeholder(), *hardware]
     )
     files["assembly.stl"] = stl_bytes(assembly)
     # Each half in assembly pose (module frame, mm): the simulator's visual meshes.
@@ -148,6 +156,19 @@ def build_parts(
             "solid_fraction": PRINT_SOLID_FRACTION,
             "min_wall_required_mm": MIN_WALL_MM,
         },
+        "fasteners": [f.to_json() for f in plan.fasteners],
+        "fastener_checks": [
+            {
+                "name": check.name,
+                "role": fastener.role,
+                "rule": fastener.rule,
+                "engaged_mm": round(check.engaged_mm, 3),
+                "own_overlap_mm3": round(check.own_overlap_mm3, 4),
+                "swept_overlap_mm3": round(check.swept_overlap_mm3, 4),
+                "swept_gap_mm": round(check.swept_gap_mm, 3),
+            }
+            for fastener, check in zip(plan.fasteners, plan.checks, strict=True)
+        ],
     }
     for relative, data in files.items():
         write_bytes_atomic(out / relative, data)
@@ -178,7 +199,6 @@ def module_summary(module: REPYModule) -> dict[str, Any]:
         "wall_mm": round(layout.wall_mm, 4),
         "connectors": frames,
         "screw_count": module.screw_count,
-        "left_connector_nut_traps": len(parts.nut_trap_centres(layout)),
         "servo_mass_g": module.servo.mass_g,
         "link_mass_g": {k: round(v, 3) for k, v in module.link_masses_g().items()},
         "horns": module.horns,

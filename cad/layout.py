@@ -36,7 +36,8 @@ WALL_PER_SERVO_HEIGHT = 4.0 / 39.5
 EAR_BAND_PER_SERVO_HEIGHT = 12.0 / 39.5
 #: Every connector: 4 holes on a square of this side, symmetric about the servo axis.
 CONNECTOR_PITCH_MM = 30.0
-CONNECTOR_HOLE_DIAMETER_MM = 3.0
+#: Nominal diameter of the connector screws (M3); their holes are ``Fit`` clearance holes.
+CONNECTOR_SCREW_MM = 3.0
 #: Thinnest wall a part may have (FDM printers: three 0.4 mm perimeters).
 MIN_WALL_MM = 1.2
 #: Fused-deposition PLA as printed (documented in docs/cad.md).
@@ -48,7 +49,7 @@ BED_SIZE_MM = (200.0, 200.0, 200.0)
 
 @dataclass(frozen=True)
 class Fit:
-    """Fit tolerances (mm) and the pivot screw. Clearances are per side / radial.
+    """Fit tolerances (mm) for FDM prints. Clearances are per side / radial.
 
     Attributes:
         servo_width_clearance_mm: servo body to cavity, across the body.
@@ -57,13 +58,20 @@ class Fit:
         servo_bottom_clearance_mm: servo bottom face to the lower pivot ear, so the
             tabs seat on the mount ear before the bottom touches (taken off that ear).
         ear_clearance_mm: gap between the upper and lower pivot ears along the hinge.
-        horn_clearance_mm: horn outline to its pocket.
+        horn_clearance_mm: horn outline to its pocket (FDM: ≥ 0.2 mm).
+        clearance_hole_extra_mm: a screw's clearance hole is its nominal diameter plus
+            this (M3: Ø3.4; printed holes come out about 0.2 mm small).
+        pilot_extra_mm: a self-tapping screw's pilot hole is its thread core plus this
+            (ST2.9: Ø2.4, ST2.2: Ø1.8).
+        head_clearance_mm: a sunk screw head to its counterbore, radial.
+        head_recess_mm: how far below the face a sunk head's top stays.
+        fastener_gap_mm: smallest gap a fastener must keep from every part but its
+            own hole, over the whole joint range.
         pivot_clearance_mm: pivot screw to its bearing hole in the lower ear.
         pivot_grip_mm: how much smaller than the screw the hole it threads into is.
         pivot_screw_diameter_mm, pivot_head_diameter_mm, pivot_head_height_mm: the
-            M3 pivot ("fake axis") screw, its head sunk into the upper pivot ear.
-        nut_across_flats_mm, nut_height_mm, nut_clearance_mm: the M3 nuts trapped in
-            the upper pivot ear behind the left connector holes the lower ear covers.
+            largest pivot ("fake axis") screw the layout makes room for (ISO 7380 M3
+            button head); the screw itself is chosen by :mod:`hormodular.cad.placement`.
         segments_per_mm: circle resolution: segments = clamp(2π r · this, 24, 96).
     """
 
@@ -72,15 +80,17 @@ class Fit:
     servo_top_clearance_mm: float = 0.3
     servo_bottom_clearance_mm: float = 0.3
     ear_clearance_mm: float = 0.5
-    horn_clearance_mm: float = 0.1
+    horn_clearance_mm: float = 0.2
+    clearance_hole_extra_mm: float = 0.4
+    pilot_extra_mm: float = 0.2
+    head_clearance_mm: float = 0.3
+    head_recess_mm: float = 0.2
+    fastener_gap_mm: float = 0.2
     pivot_clearance_mm: float = 0.5
     pivot_grip_mm: float = 0.2
     pivot_screw_diameter_mm: float = 3.0
-    pivot_head_diameter_mm: float = 5.6
-    pivot_head_height_mm: float = 2.0
-    nut_across_flats_mm: float = 5.5
-    nut_height_mm: float = 2.4
-    nut_clearance_mm: float = 0.15
+    pivot_head_diameter_mm: float = 5.7
+    pivot_head_height_mm: float = 1.65
     segments_per_mm: float = 1.5
 
     def __post_init__(self) -> None:
@@ -91,6 +101,10 @@ class Fit:
                 )
         if self.pivot_grip_mm >= self.pivot_screw_diameter_mm / 2:
             raise CadError("grip leaves no hole", source="fit", field="pivot_grip_mm")
+
+    def clearance_diameter(self, screw_diameter_mm: float) -> float:
+        """Clearance hole for a screw of ``screw_diameter_mm``."""
+        return screw_diameter_mm + self.clearance_hole_extra_mm
 
     def segments(self, radius_mm: float) -> int:
         """Circular segments for a circle of ``radius_mm`` (a multiple of 4)."""
@@ -169,7 +183,7 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     fit = fit or Fit()
     side = pcb.side_mm + 2 * BOARD_MARGIN_MM
     half = CONNECTOR_PITCH_MM / 2
-    hole_r = CONNECTOR_HOLE_DIAMETER_MM / 2
+    hole_r = fit.clearance_diameter(CONNECTOR_SCREW_MM) / 2
     if half + hole_r + MIN_WALL_MM > side / 2:
         raise CadError(
             f"a {side:.1f} mm base cannot hold the {CONNECTOR_PITCH_MM:.0f} mm connector square",
@@ -186,7 +200,11 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     band = EAR_BAND_PER_SERVO_HEIGHT * servo.body_height_mm
     axis_to_end = wall + servo.tab_width_mm + servo.shaft_y_mm
 
-    pivot_ear = max(wall, fit.pivot_head_height_mm + MIN_WALL_MM + 0.3)
+    pivot_ear = max(
+        wall,
+        fit.pivot_head_height_mm + fit.head_recess_mm + MIN_WALL_MM + 0.3,
+        self_tapping_wall_mm(wall),
+    )
     top_height = max(h.top_height_mm for h in servo.horns)
     if servo.horn_distance_mm - fit.servo_top_clearance_mm < MIN_WALL_MM:
         raise CadError(
@@ -252,9 +270,8 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
         raise CadError(
             "servo too short for the side connectors", source=servo.name, field="shaft.y_mm"
         )
-    # Room round the lowest side holes for the hole wall, or better for a nut trap.
-    nut_radius = (fit.nut_across_flats_mm / 2 + fit.nut_clearance_mm) * 2 / math.sqrt(3)
-    margin = max(need + 1.2, nut_radius + MIN_WALL_MM + 0.2)
+    # Room round the lowest side holes for the hole wall and a nut's corners.
+    margin = need + 1.2
     upper_radius = min(radius_max, max(lower_radius, math.hypot(half - y_c, half) + margin))
     max_reach = max(h.reach_mm for h in servo.horns) + fit.horn_clearance_mm
     if max_reach + MIN_WALL_MM > min(upper_radius, side / 2):
@@ -285,6 +302,31 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
         side_connector_y_mm=y_c,
         connector_holes_mm=holes,
     )
+
+
+def self_tapping_wall_mm(partner_wall_mm: float) -> float:
+    """Thinnest wall that holds a standard self-tapping connector screw's whole thread.
+
+    The left connector face (upper pivot ear) has the lower pivot ear 0.5 mm behind
+    it, so a screw joining it to a partner's base (``partner_wall_mm`` thick) must
+    end inside the ear with the engagement rule met. Shortest over the table's
+    self-tapping screws, lengths and the washers that may set a head higher.
+    """
+    from hormodular.cad.fasteners import SELF_TAP_ENGAGEMENT_D, fastener_table
+
+    best = math.inf
+    table = fastener_table()
+    for screw in table.screws:
+        if not screw.self_tapping:
+            continue
+        need = SELF_TAP_ENGAGEMENT_D * screw.diameter_mm + screw.pitch_mm
+        for spacer in [0.0, *(w.thickness_mm for w in table.washers_for(screw))]:
+            for length in screw.lengths_mm:
+                in_wall = length - spacer - partner_wall_mm
+                if in_wall >= need - 1e-9:
+                    best = min(best, in_wall)
+                    break
+    return best
 
 
 def horn_arm_angles_deg(layout: ModuleLayout, horn: Horn) -> list[float]:

@@ -18,6 +18,7 @@ import trimesh
 from manifold3d import Manifold
 
 from hormodular.cad import parts
+from hormodular.cad.fasteners import Fastener
 from hormodular.cad.geometry import canonical_mesh, to_trimesh
 from hormodular.cad.layout import (
     PLA_DENSITY_G_CM3,
@@ -27,6 +28,7 @@ from hormodular.cad.layout import (
     layout_for,
 )
 from hormodular.cad.pcb import Pcb, load_pcb
+from hormodular.cad.placement import FastenerPlan, plan_fasteners
 from hormodular.cad.servo import Servo
 
 CONNECTOR_NAMES = {0: "front", 1: "right", 2: "back", 3: "left"}
@@ -120,10 +122,23 @@ class REPYModule:
         """Horn variants; one upper half exists per horn."""
         return self.servo.horn_names
 
+    # -- fasteners ------------------------------------------------------------------
+    @property
+    def fastener_plan(self) -> FastenerPlan:
+        """Every fastener chosen and checked for this module, and the holes cut for them.
+
+        Planned once per layout and process (the sweeps take a few seconds).
+        """
+        return _plan(self.layout)
+
+    def fasteners(self) -> list[Fastener]:
+        """The module's fasteners (tab screws, pivot, four per connector face)."""
+        return list(self.fastener_plan.fasteners)
+
     # -- solids ---------------------------------------------------------------------
     @cached_property
     def _lower(self) -> Manifold:
-        return parts.lower_half(self.layout)
+        return parts.lower_half(self.layout, self.fastener_plan.holes)
 
     def lower(self) -> Manifold:
         """The lower half in assembly pose (mm)."""
@@ -133,7 +148,9 @@ class REPYModule:
         """The upper half for ``horn`` (default horn when ``None``) in assembly pose (mm)."""
         variant = self.servo.horn(horn)
         if variant.name not in self._uppers:
-            self._uppers[variant.name] = parts.upper_half(self.layout, variant)
+            self._uppers[variant.name] = parts.upper_half(
+                self.layout, variant, self.fastener_plan.holes
+            )
         return self._uppers[variant.name]
 
     def lower_mesh(self) -> trimesh.Trimesh:
@@ -222,6 +239,16 @@ class REPYModule:
             "upper": [(self.upper_mesh(horn), printed)],
         }
         return {link: _combine(parts_) for link, parts_ in pieces.items()}
+
+
+_PLANS: dict[ModuleLayout, FastenerPlan] = {}
+
+
+def _plan(layout: ModuleLayout) -> FastenerPlan:
+    """The fastener plan of ``layout``, computed once per process."""
+    if layout not in _PLANS:
+        _PLANS[layout] = plan_fasteners(layout)
+    return _PLANS[layout]
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from manifold3d import CrossSection, JoinType, Manifold, OpType
+from manifold3d import CrossSection, Manifold, OpType
 
 from hormodular.cad.geometry import (
     box,
@@ -23,9 +23,8 @@ from hormodular.cad.geometry import (
     subtract,
     union,
 )
+from hormodular.cad.holes import HolePlan, default_hole_plan
 from hormodular.cad.layout import (
-    CONNECTOR_HOLE_DIAMETER_MM,
-    MIN_WALL_MM,
     ModuleLayout,
     horn_arm_angles_deg,
 )
@@ -33,6 +32,10 @@ from hormodular.cad.servo import Horn
 
 _EPS = 0.01  # overlap so that touching solids fuse and cutters pass fully through
 _WINDOW_MARGIN_MM = 2.5  # wall kept between a base's wiring window and its holes
+#: Bore behind each base hole: an M3 nut's corners (3.18 mm) or the largest head
+#: (ISO 7380 M3, 2.85 mm) plus 0.3 mm, deep enough for a nut and the screw's tail.
+ACCESS_RADIUS_MM = 3.5
+ACCESS_DEPTH_MM = 5.0
 
 
 def envelope(layout: ModuleLayout) -> Manifold:
@@ -47,18 +50,23 @@ def envelope(layout: ModuleLayout) -> Manifold:
 
 
 def _base_plate(
-    layout: ModuleLayout, y0: float, y1: float, window_x: tuple[float, float]
+    layout: ModuleLayout,
+    y0: float,
+    y1: float,
+    window_x: tuple[float, float],
+    holes: HolePlan,
+    connector: int,
 ) -> Manifold:
     """A base: rounded square plate over ``y0..y1`` with connector/board holes and window."""
     half = layout.side_mm / 2
     r = layout.base_corner_radius_mm
     plate = prism_y(rounded_rectangle(-half, half, -half, half, r, layout.fit.segments(r)), y0, y1)
     cutters = []
-    for x, z, diameter in _base_holes(layout):
+    for x, z, diameter in _base_holes(layout, holes, connector):
         seg = layout.fit.segments(diameter / 2)
         cutters.append(cylinder_y(diameter / 2, (z, x), y0 - _EPS, y1 + _EPS, seg))
     # Wiring window inside the hole square, kept between the ears standing on this base.
-    hole_r = CONNECTOR_HOLE_DIAMETER_MM / 2
+    hole_r = holes.connector_hole_mm / 2
     w = min(abs(u) for u, _ in layout.connector_holes_mm) - hole_r - _WINDOW_MARGIN_MM
     x0, x1 = max(-w, window_x[0]), min(w, window_x[1])
     if x1 - x0 > 4.0 and w > 2.0:
@@ -67,9 +75,14 @@ def _base_plate(
     return subtract(plate, cutters)
 
 
-def _base_holes(layout: ModuleLayout) -> list[tuple[float, float, float]]:
+def _base_holes(
+    layout: ModuleLayout, plan: HolePlan, connector: int
+) -> list[tuple[float, float, float]]:
     """Holes of a base ``(x, z, diameter)``: the connector square plus the board's own."""
-    holes = [(u, v, CONNECTOR_HOLE_DIAMETER_MM) for u, v in layout.connector_holes_mm]
+    holes = [
+        (u, v, plan.connector_hole(connector, i))
+        for i, (u, v) in enumerate(layout.connector_holes_mm)
+    ]
     for x, y, diameter in layout.pcb.holes:
         if all(math.hypot(x - u, y - v) > 1e-6 for u, v, _ in holes):
             holes.append((x, y, diameter))
@@ -89,19 +102,22 @@ def _ear_section(layout: ModuleLayout, *, upper: bool, segments: int | None = No
     return CrossSection.batch_hull([band, circle(radius, (0.0, 0.0), seg)])
 
 
-def lower_half(layout: ModuleLayout) -> Manifold:
+def lower_half(layout: ModuleLayout, holes: HolePlan | None = None) -> Manifold:
     """The lower part: back base, pivot bearing ear and the ear the servo tabs screw to."""
     fit = layout.fit
+    holes = holes or default_hole_plan(layout)
     a = layout.axis_to_end_mm
     base = _base_plate(
         layout,
         -a,
         -a + layout.wall_mm,
         (layout.lower_pivot_ear_x_mm[1] + 1.0, layout.mount_ear_x_mm[0] - 1.0),
+        holes,
+        2,
     )
     ear = _ear_section(layout, upper=False)
     pivot = prism_x(ear, *layout.lower_pivot_ear_x_mm)
-    bearing_r = fit.pivot_screw_diameter_mm / 2 + fit.pivot_clearance_mm
+    bearing_r = holes.pivot_bearing_mm / 2
     pivot = subtract(
         pivot,
         [
@@ -115,11 +131,15 @@ def lower_half(layout: ModuleLayout) -> Manifold:
         ],
     )
     mount = prism_x(ear, *layout.mount_ear_x_mm)
-    mount = subtract(mount, _servo_opening(layout))
-    return union([base, pivot, mount]) ^ envelope(layout)
+    mount = subtract(mount, _servo_opening(layout, holes.tab_slot_radius_mm))
+    ears = subtract(
+        union([pivot, mount]),
+        _access_bores(layout, -1.0, holes, [layout.lower_pivot_ear_x_mm, layout.mount_ear_x_mm]),
+    )
+    return union([base, ears]) ^ envelope(layout)
 
 
-def _servo_opening(layout: ModuleLayout) -> list[Manifold]:
+def _servo_opening(layout: ModuleLayout, slot_radius_mm: float) -> list[Manifold]:
     """Cutters for the mount ear: the body cavity and one slot per tab hole.
 
     The tab holes sit closer to the body than a printable wall (Futaba: 0.75 mm), so
@@ -132,7 +152,7 @@ def _servo_opening(layout: ModuleLayout) -> list[Manifold]:
     cy0, cy1 = y0 - fit.servo_length_clearance_mm, y1 + fit.servo_length_clearance_mm
     x0, x1 = layout.mount_ear_x_mm[0] - _EPS, layout.mount_ear_x_mm[1] + _EPS
     cutters = [prism_x(rectangle(cy0, cy1, -w, w), x0, x1)]
-    r = servo.hole_radius_mm
+    r = slot_radius_mm
     seg = fit.segments(r)
     for y, z in layout.tab_hole_centres_mm():
         edge = cy0 if y < 0 else cy1
@@ -141,44 +161,39 @@ def _servo_opening(layout: ModuleLayout) -> list[Manifold]:
     return cutters
 
 
-def upper_half(layout: ModuleLayout, horn: Horn) -> Manifold:
+def upper_half(layout: ModuleLayout, horn: Horn, holes: HolePlan | None = None) -> Manifold:
     """The upper part for one horn: front base, pivot-screw ear and horn ear."""
     fit = layout.fit
+    holes = holes or default_hole_plan(layout)
     a = layout.axis_to_end_mm
     base = _base_plate(
         layout,
         a - layout.wall_mm,
         a,
         (layout.upper_pivot_ear_x_mm[1] + 1.0, layout.horn_ear_x_mm[0] - 1.0),
+        holes,
+        0,
     )
     ear = _ear_section(layout, upper=True)
-    side_r = CONNECTOR_HOLE_DIAMETER_MM / 2
 
     px0, px1 = layout.upper_pivot_ear_x_mm
-    pivot_cutters = [
-        cylinder_x(side_r, c, px0 - _EPS, px1 + _EPS, fit.segments(side_r))
-        for c in layout.side_hole_centres_mm()
-    ]
-    tap_r = fit.pivot_screw_diameter_mm / 2 - fit.pivot_grip_mm
+    pivot_cutters = _side_holes(layout, holes, 3, px0, px1)
+    tap_r = holes.pivot_tap_mm / 2
     pivot_cutters.append(cylinder_x(tap_r, (0.0, 0.0), px0 - _EPS, px1 + _EPS, fit.segments(tap_r)))
-    head_r = fit.pivot_head_diameter_mm / 2 + fit.horn_clearance_mm
+    head_r = holes.pivot_recess_diameter_mm / 2
     pivot_cutters.append(
         cylinder_x(
-            head_r, (0.0, 0.0), px0 - 1.0, px0 + fit.pivot_head_height_mm, fit.segments(head_r)
+            head_r,
+            (0.0, 0.0),
+            px0 - 1.0,
+            px0 + holes.pivot_recess_depth_mm,
+            fit.segments(head_r),
         )
     )
-    depth = nut_trap_depth_mm(layout)
-    nut_r = (fit.nut_across_flats_mm / 2 + fit.nut_clearance_mm) * 2 / math.sqrt(3)
-    for centre in nut_trap_centres(layout):
-        pocket = CrossSection.circle(nut_r, 6).translate(centre)  # flats face ±z
-        pivot_cutters.append(prism_x(pocket, px1 - depth, px1 + _EPS))
     pivot = subtract(prism_x(ear, px0, px1), pivot_cutters)
 
     hx0, hx1 = layout.horn_ear_x_mm
-    horn_cutters = [
-        cylinder_x(side_r, c, hx0 - _EPS, hx1 + _EPS, fit.segments(side_r))
-        for c in layout.side_hole_centres_mm()
-    ]
+    horn_cutters = _side_holes(layout, holes, 1, hx0, hx1)
     hub_r = horn.hub_radius_mm + fit.horn_clearance_mm
     horn_cutters.append(
         cylinder_x(hub_r, (0.0, 0.0), hx0 - _EPS, layout.horn_seat_x_mm + _EPS, fit.segments(hub_r))
@@ -187,39 +202,53 @@ def upper_half(layout: ModuleLayout, horn: Horn) -> Manifold:
         prism_x(horn_outline(layout, horn, fit.horn_clearance_mm), layout.horn_seat_x_mm, hx1 + 1.0)
     )
     horn_ear = subtract(prism_x(ear, hx0, hx1), horn_cutters)
-    return union([base, pivot, horn_ear]) ^ envelope(layout)
+    ears = subtract(
+        union([pivot, horn_ear]),
+        _access_bores(layout, 1.0, holes, [layout.upper_pivot_ear_x_mm, layout.horn_ear_x_mm]),
+    )
+    return union([base, ears]) ^ envelope(layout)
 
 
-def nut_trap_depth_mm(layout: ModuleLayout) -> float:
-    """Depth of the nut pockets: the nut's height, less if the ear is too thin."""
-    return min(layout.fit.nut_height_mm, layout.pivot_ear_mm - MIN_WALL_MM - 0.05)
+def _access_bores(
+    layout: ModuleLayout, side: float, holes: HolePlan, ears: list[tuple[float, float]]
+) -> list[Manifold]:
+    """The connector holes through the ears' roots, and room behind them (cut from the ears).
 
-
-def nut_trap_centres(layout: ModuleLayout) -> list[tuple[float, float]]:
-    """Left connector holes (y, z) that get a hexagonal nut pocket on the ear's inside.
-
-    The lower pivot ear runs 0.5 mm behind some left-connector holes, leaving no room
-    for a nut; those holes get a nut trap in the upper pivot ear (the lower ear keeps
-    the nut in) where the pocket leaves a 1.2 mm wall to the ear's outline and the
-    nut stands at most 0.3 mm proud of the ear's inner face.
+    ``side`` is +1 for the front (upper) base, -1 for the back (lower) base; ``ears``
+    the x ranges of the ear plates standing on it. The ears reach into the base plate
+    to fuse with it, so each hole is cut through them too. Where an ear stands closer
+    to a hole than ``ACCESS_RADIUS_MM`` (room for a screw head or a nut), the ear is
+    notched over its whole thickness from the hole's side to its outer edge,
+    ``ACCESS_DEPTH_MM`` deep from the base's inner face (a notch, not a round bore,
+    so no knife edge is left on the ear).
     """
-    fit = layout.fit
-    depth = nut_trap_depth_mm(layout)
-    if fit.nut_height_mm - depth > fit.ear_clearance_mm - 0.2:
-        return []
-    half = layout.side_mm / 2
-    outline = _ear_section(layout, upper=True) ^ rectangle(-1e3, 1e3, -half, half)
-    lower_ear = _ear_section(layout, upper=False)
-    nut_r = (fit.nut_across_flats_mm / 2 + fit.nut_clearance_mm) * 2 / math.sqrt(3)
-    hole_r = CONNECTOR_HOLE_DIAMETER_MM / 2
-    centres = []
-    for centre in layout.side_hole_centres_mm():
-        behind = (circle(hole_r, centre, 24) ^ lower_ear).area() > 1e-6
-        pocket = CrossSection.circle(nut_r, 6).translate(centre)
-        grown = pocket.offset(MIN_WALL_MM, JoinType.Round, 2.0, 24)
-        if behind and (grown - outline).area() < 1e-6:
-            centres.append(centre)
-    return centres
+    inner = side * layout.base_inner_y_mm
+    outer = side * (layout.axis_to_end_mm + 1.0)
+    y0, y1 = sorted((inner, inner - side * ACCESS_DEPTH_MM))
+    w0, w1 = sorted((inner, outer))
+    connector = 0 if side > 0 else 2
+    far = layout.side_mm
+    cutters = []
+    for index, (x, z) in enumerate(layout.connector_holes_mm):
+        r = holes.connector_hole(connector, index) / 2
+        cutters.append(cylinder_y(r, (z, x), w0 - _EPS, w1, layout.fit.segments(r)))
+        for e0, e1 in ears:
+            if e1 <= x - ACCESS_RADIUS_MM or e0 >= x + ACCESS_RADIUS_MM:
+                continue
+            zs = (z - ACCESS_RADIUS_MM, far) if z > 0 else (-far, z + ACCESS_RADIUS_MM)
+            cutters.append(box((e0 - _EPS, e1 + _EPS), (y0 - _EPS, y1 + _EPS), zs))
+    return cutters
+
+
+def _side_holes(
+    layout: ModuleLayout, holes: HolePlan, connector: int, x0: float, x1: float
+) -> list[Manifold]:
+    """Cutters for the four holes of side connector ``connector`` through ``x0..x1``."""
+    cutters = []
+    for index, centre in enumerate(layout.side_hole_centres_mm()):
+        r = holes.connector_hole(connector, index) / 2
+        cutters.append(cylinder_x(r, centre, x0 - _EPS, x1 + _EPS, layout.fit.segments(r)))
+    return cutters
 
 
 def horn_outline(layout: ModuleLayout, horn: Horn, grow_mm: float = 0.0) -> CrossSection:

@@ -147,7 +147,7 @@ def test_visual_meshes_are_in_assembly_pose(futaba_build):
 def test_cli_build_with_a_board_file(tmp_path, capsys):
     board = tmp_path / "board.yaml"
     board.write_text(
-        "name: wide\nside_mm: 50.0\nthickness_mm: 1.6\nholes:\n"
+        "name: wide\nside_mm: 51.0\nthickness_mm: 1.6\nholes:\n"
         "  - {x_mm: 18.0, y_mm: 18.0, diameter_mm: 3.0}\n",
         encoding="utf-8",
     )
@@ -167,7 +167,7 @@ def test_cli_build_with_a_board_file(tmp_path, capsys):
     assert code == 0
     document = json.loads(capsys.readouterr().out)
     # Cross-section = board + 2 × 1.5 mm (digest: PCB side + 3 mm).
-    assert document["pcb"] == "wide" and document["module"]["cross_section_mm"] == 53.0
+    assert document["pcb"] == "wide" and document["module"]["cross_section_mm"] == 54.0
     lower = trimesh.load(tmp_path / "o" / "visual" / "lower.stl")
     # The board's own hole at (18, 18) is drilled through the lower base as well.
     hits = lower.ray.intersects_any(

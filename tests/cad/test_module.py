@@ -25,11 +25,13 @@ def sg90() -> REPYModule:
 
 def test_futaba_module_has_the_original_size(futaba):
     # Digest: 55 x 55 cross-section, 82.6354 long, hinge 41.3177 from each end,
-    # side connectors at x = ±25.8177.
+    # side connectors at x = ±25.8177. Issue #21: the upper pivot ear is thickened to
+    # hold the left connector's self-tapping thread (5.18 instead of 3.82 mm), so the
+    # side faces move out by about 0.7 mm each, still inside the 55 mm cross-section.
     assert futaba.cross_section_mm == pytest.approx(55.0, abs=1e-9)
     assert futaba.length_mm == pytest.approx(82.6, abs=0.5)
     assert futaba.axis_to_end_mm == pytest.approx(41.3, abs=0.5)
-    assert futaba.side_connector_offset_mm == pytest.approx(25.8, abs=0.5)
+    assert 25.8 - 0.5 <= futaba.side_connector_offset_mm <= 27.5
 
 
 def test_futaba_meshes_measure_the_stated_size(futaba):
@@ -43,11 +45,12 @@ def test_futaba_meshes_measure_the_stated_size(futaba):
     # Hinge axis (origin) 41.3 mm from each end face.
     assert -low[1] == pytest.approx(41.3, abs=0.5)
     assert high[1] == pytest.approx(41.3, abs=0.5)
-    # Ear outer faces = side connector faces at ±25.8 ± 0.5 (the upper half's extent in x
-    # away from its base).
+    # Ear outer faces = side connector faces (the upper half's extent in x away from
+    # its base): the original's ±25.8 - 0.5 up to the cross-section's ±27.5 (issue #21).
     ears = upper.slice_plane([0, 0, 0], [0, 1, 0]).slice_plane([0, 10, 0], [0, -1, 0])
-    assert ears.bounds[1][0] == pytest.approx(25.8, abs=0.5)
-    assert -ears.bounds[0][0] == pytest.approx(25.8, abs=0.5)
+    assert ears.bounds[1][0] == pytest.approx(futaba.side_connector_offset_mm, abs=1e-6)
+    assert -ears.bounds[0][0] == pytest.approx(futaba.side_connector_offset_mm, abs=1e-6)
+    assert 25.3 <= futaba.side_connector_offset_mm <= 27.5
 
 
 def test_sg90_module_is_smaller_in_every_axis(futaba, sg90):
@@ -308,27 +311,6 @@ def test_a_board_too_small_for_the_servo_is_refused():
     module = REPYModule(load_servo("towerpro-sg90"), load_pcb("skymega"))
     assert module.cross_section_mm == 55.0
     assert module.length_mm == pytest.approx(49.5, abs=1.0)
-
-
-def test_nut_traps_behind_the_covered_left_holes(futaba, sg90):
-    from hormodular.cad.parts import nut_trap_centres
-
-    layout = futaba.layout
-    # Futaba: the two left holes nearer the lower base (y = -15) have the lower pivot
-    # ear 0.5 mm behind them and get nut pockets 2.4 mm deep (M3 nut height).
-    assert sorted(nut_trap_centres(layout)) == [(-15.0, -15.0), (-15.0, 15.0)]
-    upper = futaba.upper_mesh()
-    inner_face = layout.upper_pivot_ear_x_mm[1]
-    for y, z in [(-15.0, -15.0), (-15.0, 15.0)]:
-        # 2.2 mm off the hole centre: outside the Ø3 hole, inside the 5.5 mm nut pocket.
-        start = [[inner_face + 0.25, y + 2.2, z]]
-        location, _, _ = upper.ray.intersects_location(start, [[-1.0, 0.0, 0.0]])
-        assert np.min(inner_face + 0.25 - location[:, 0]) == pytest.approx(2.65, abs=0.01)
-    # The holes nearer the upper base have free space behind them: no pocket there.
-    start = [[inner_face + 0.25, 15.0 + 2.2, 15.0]]
-    location, _, _ = upper.ray.intersects_location(start, [[-1.0, 0.0, 0.0]])
-    assert np.min(inner_face + 0.25 - location[:, 0]) == pytest.approx(0.25, abs=0.01)
-    assert nut_trap_centres(sg90.layout) == []
 
 
 def test_open_or_empty_mesh_is_rejected_with_a_named_check():
