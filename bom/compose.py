@@ -19,7 +19,7 @@ Two pricings:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from decimal import Decimal
 
 from hormodular.bom.catalog import Catalog, CatalogItem, Kit
@@ -46,6 +46,8 @@ class RobotFacts:
     module_count: int
     link_count: int
     joint_count: int
+    #: ``(connector, remote connector)`` of every link (0 front, 1 right, 2 back, 3 left).
+    links: tuple[tuple[int, int], ...] = ()
 
     @property
     def board_count(self) -> int:
@@ -62,6 +64,25 @@ class PrintedPart:
 
 
 @dataclass(frozen=True)
+class CadFastener:
+    """One fastener of the CAD's list (``parts.json`` ``fasteners``), as catalog items.
+
+    Attributes:
+        name: its position (``tab-0``, ``pivot``, ``connector-1-hole-2``).
+        screw: catalog item id of the screw (``iso7380-m3x12``).
+        nut: catalog item id of its nut, or ``None``.
+        washer: catalog item id of its washer, or ``None``.
+        connector: the connector face it joins (0..3), ``None`` for the module's own.
+    """
+
+    name: str
+    screw: str
+    nut: str | None
+    washer: str | None
+    connector: int | None
+
+
+@dataclass(frozen=True)
 class CadFacts:
     """What the BOM needs from the CAD of one servo's module."""
 
@@ -72,6 +93,7 @@ class CadFacts:
     source: str
     density_g_cm3: Decimal | None = None
     solid_fraction: Decimal | None = None
+    fasteners: tuple[CadFastener, ...] = ()
 
     @property
     def material_note(self) -> str:
@@ -172,21 +194,29 @@ def module_assembly(
             printed_part(cad.upper, "Upper half", catalog, cad),
             printed_part(cad.lower, "Lower half", catalog, cad),
         )
-        per_screw = catalog.kit("module-fasteners")
-        fasteners = tuple(
-            item_part(
-                catalog.item(p.item),
-                p.quantity * cad.screw_count,
-                catalog=catalog,
-                pricing=pricing,
+        own = [f for f in cad.fasteners if f.connector is None]
+        if own:
+            fasteners = fastener_parts(own, catalog, where="per module")
+            note = (
+                f"printed halves from the CAD mass ({cad.source}); "
+                f"{len(own)} module screws from the CAD's fastener list"
             )
-            for p in per_screw.parts
-            if cad.screw_count
-        )
-        note = (
-            f"printed halves from the CAD mass ({cad.source}); "
-            f"{cad.screw_count} M3 screws (CAD screw_count)"
-        )
+        else:
+            per_screw = catalog.kit("module-fasteners")
+            fasteners = tuple(
+                item_part(
+                    catalog.item(p.item),
+                    p.quantity * cad.screw_count,
+                    catalog=catalog,
+                    pricing=pricing,
+                )
+                for p in per_screw.parts
+                if cad.screw_count
+            )
+            note = (
+                f"printed halves from the CAD mass ({cad.source}); "
+                f"{cad.screw_count} M3 screws (CAD screw_count)"
+            )
     servo_part = item_part(servo_item, Decimal(1), catalog=catalog, pricing=pricing)
     return Assembly(
         name=MODULE,
@@ -207,14 +237,91 @@ def kit_parts_by_id(item_ids: tuple[str, ...], catalog: Catalog, pricing: str) -
     )
 
 
-def shared_assembly(robot: RobotFacts, *, pricing: str, catalog: Catalog) -> Assembly:
+def fastener_parts(
+    fasteners: list[CadFastener], catalog: Catalog, *, where: str, times: int = 1
+) -> tuple[Part, ...]:
+    """One line per catalog item of ``fasteners`` (screws, nuts, washers), counted.
+
+    Each line's basis names the CAD positions its count comes from.
+
+    Raises:
+        BomError: a fastener whose screw, nut or washer has no catalog item.
+    """
+    counts: dict[str, list[str]] = {}
+    for fastener in fasteners:
+        for item_id in (fastener.screw, fastener.nut, fastener.washer):
+            if item_id is not None:
+                counts.setdefault(item_id, []).append(fastener.name)
+    parts = []
+    for item_id, names in counts.items():
+        try:
+            item = catalog.item(item_id)
+        except BomError:
+            raise BomError(
+                f"the CAD's fastener {names[0]} needs catalog item {item_id!r}, which has no price",
+                source=catalog.source,
+                field=item_id,
+            ) from None
+        part = item_part(item, Decimal(len(names) * times), catalog=catalog, pricing="catalog")
+        positions = ", ".join(sorted(set(names)))
+        basis = f"{part.basis}; CAD fasteners {positions} {where}"
+        parts.append(replace(part, basis=basis))
+    return tuple(parts)
+
+
+def link_fasteners(robot: RobotFacts, cad: CadFacts, catalog: Catalog) -> tuple[Part, ...]:
+    """The screws of every link, from the CAD's connector fasteners.
+
+    A link joins some face to another module's back face; its four screws are the
+    CAD's entries of that face (``connector`` 0, 1 or 3; 2 for back to back).
+
+    Raises:
+        BomError: a link between two faces neither of which is a back face.
+    """
+    by_face: dict[int, int] = {}
+    for local, remote in robot.links:
+        if 2 not in (local, remote):
+            raise BomError(
+                f"a link joins connectors {local} and {remote}; the CAD's fastener plan "
+                "covers links to a back face (2) only",
+                source=robot.name,
+                field="links",
+            )
+        face = local if remote == 2 else remote
+        by_face[face] = by_face.get(face, 0) + 1
+    parts: dict[str, Part] = {}
+    for face, count in sorted(by_face.items()):
+        entries = [f for f in cad.fasteners if f.connector == face]
+        if not entries:
+            raise BomError(f"the CAD lists no fasteners for connector {face}", source=cad.source)
+        for part in fastener_parts(
+            entries, catalog, where=f"x {count} links to face {face}", times=count
+        ):
+            if part.item_id in parts:
+                old = parts[part.item_id]
+                cad_basis = part.basis.split("; ", 1)[1]
+                part = replace(
+                    old, quantity=old.quantity + part.quantity, basis=f"{old.basis}; {cad_basis}"
+                )
+            parts[part.item_id] = part
+    return tuple(parts.values())
+
+
+def shared_assembly(
+    robot: RobotFacts, *, pricing: str, catalog: Catalog, cad: CadFacts | None = None
+) -> Assembly:
     """One set of shared items per robot (plus link fasteners for catalog pricing)."""
     if pricing == "thesis":
         parts = kit_parts(catalog.kit("shared-thesis"), catalog, pricing=pricing)
         return Assembly(SHARED, 1, parts, note="appendix A 1.3 as listed (40 screws and nuts)")
     parts = kit_parts(catalog.kit("shared"), catalog, pricing=pricing)
-    link_kit = kit_parts(catalog.kit("link-fasteners"), catalog, pricing=pricing)
     children: tuple[Assembly | Part, ...] = parts
+    if cad is not None and cad.fasteners and robot.links:
+        hardware = link_fasteners(robot, cad, catalog)
+        children = (*parts, Assembly("link fasteners", 1, hardware))
+        note = f"{robot.link_count} links, screws from the CAD's connector fasteners"
+        return Assembly(SHARED, 1, children, note=note)
+    link_kit = kit_parts(catalog.kit("link-fasteners"), catalog, pricing=pricing)
     if robot.link_count:
         children = (*parts, Assembly("link fasteners", robot.link_count, link_kit))
     return Assembly(SHARED, 1, children, note=f"{robot.link_count} links x 4 M3x16 screws and nuts")
@@ -250,5 +357,5 @@ def robot_tree(
         servo=servo, pricing=pricing, catalog=catalog, cad=cad, count=robot.module_count
     )
     boards = Assembly(BOARD, robot.board_count, board.parts, note=board.source)
-    shared = shared_assembly(robot, pricing=pricing, catalog=catalog)
+    shared = shared_assembly(robot, pricing=pricing, catalog=catalog, cad=cad)
     return Assembly(robot.name, quantity, (modules, boards, shared))

@@ -181,10 +181,18 @@ def _notes(
             f"{filament.material}{' (estimate)' if filament.estimate else ''}; "
             "filament only, no machine time"
         )
-        notes.append(
-            f"module fasteners: {cad.screw_count} M3 screws with nut and washer (CAD screw count);"
-            " link fasteners: 4 M3x16 screws and nuts per link"
-        )
+        if cad.fasteners:
+            notes.append(
+                "module and link fasteners: from the CAD's fastener list (parts.json "
+                "'fasteners'): each module's tab and pivot screws, and per link the four "
+                "screws of the face joined to the other module's back; each line names "
+                "the CAD positions its count comes from"
+            )
+        else:
+            notes.append(
+                f"module fasteners: {cad.screw_count} M3 screws with nut and washer "
+                "(CAD screw count); link fasteners: 4 M3x16 screws and nuts per link"
+            )
         notes.append(f"price breaks for {quantity} robot(s), on each item's total order quantity")
     notes.append(f"control board parts: {board.source}")
     notes.append("lines marked (estimate) are estimates, not quotes")

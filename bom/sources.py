@@ -18,7 +18,14 @@ from pathlib import Path
 from typing import Any
 
 from hormodular.bom.catalog import Catalog
-from hormodular.bom.compose import BoardParts, CadFacts, PrintedPart, RobotFacts, item_part
+from hormodular.bom.compose import (
+    BoardParts,
+    CadFacts,
+    CadFastener,
+    PrintedPart,
+    RobotFacts,
+    item_part,
+)
 from hormodular.bom.compose import kit_parts as _kit_parts
 from hormodular.bom.errors import BomError
 from hormodular.bom.money import decimal_from_float, parse_decimal
@@ -39,6 +46,7 @@ def robot_facts(name_or_path: str) -> RobotFacts:
         module_count=len(robot.modules),
         link_count=len(robot.links),
         joint_count=robot.joint_count,
+        links=tuple((int(li.connector), int(li.remote_connector)) for li in robot.links),
     )
 
 
@@ -104,7 +112,52 @@ def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) ->
         source=source,
         density_g_cm3=density,
         solid_fraction=solid_fraction,
+        fasteners=_fasteners(data, source),
     )
+
+
+def _fasteners(data: Mapping[str, Any], source: str) -> tuple[CadFastener, ...]:
+    """The CAD's fastener list (``parts.json`` ``fasteners``) as catalog item ids."""
+    entries = data.get("fasteners", [])
+    if not isinstance(entries, list):
+        raise BomError("fasteners must be a list", source=source, field="fasteners")
+    result = []
+    for i, entry in enumerate(entries):
+        where = f"fasteners[{i}]"
+        try:
+            kind, size = str(entry["kind"]), str(entry["size"]).lower()
+            length = float(entry["length_mm"])
+            nut, washer = entry["nut"], entry.get("washer")
+            connector = entry.get("connector")
+            name = str(entry["name"])
+        except (KeyError, TypeError, ValueError):
+            raise BomError(
+                "a fastener needs name, kind, size, length_mm and nut", source=source, field=where
+            ) from None
+        if connector is not None and connector not in (0, 1, 2, 3):
+            raise BomError("connector must be 0..3", source=source, field=f"{where}.connector")
+        result.append(
+            CadFastener(
+                name=name,
+                screw=f"{kind}-{size}x{length:g}",
+                nut=_hardware_id("nut", nut, source, where),
+                washer=_hardware_id("washer", washer, source, where),
+                connector=connector,
+            )
+        )
+    return tuple(result)
+
+
+def _hardware_id(what: str, entry: Any, source: str, where: str) -> str | None:
+    """Catalog id of a nut or washer (M3 ones are appendix A's items)."""
+    if entry is None:
+        return None
+    if not isinstance(entry, Mapping) or "size" not in entry:
+        raise BomError(f"{what} needs a size", source=source, field=f"{where}.{what}")
+    size = str(entry["size"]).lower()
+    if size == "m3":
+        return f"m3-{what}"
+    return f"{'iso4032' if what == 'nut' else 'iso7089'}-{size}"
 
 
 def _screw_count(data: Mapping[str, Any], servo: str, source: str) -> int:

@@ -24,11 +24,30 @@ def _printed_mass_g(path: Path, catalog_density: Decimal) -> Decimal:
     return (parts["lower"] + upper) * catalog_density / cad_density
 
 
-def _screw_count(servo: str) -> int:
-    from hormodular.cad import REPYModule, load_pcb, load_servo
+def _hardware_cost(catalog: dict, path: Path, robot: str) -> Decimal:
+    """Screws, nuts and washers of one robot from the CAD's fastener list, catalog prices.
 
-    spec = load_servo(servo)
-    return REPYModule(spec, load_pcb(spec.default_pcb)).screw_count
+    Each module takes its own (tab, pivot) fasteners; each link the four fasteners of
+    the face joined to the other module's back (connector 2 when both are backs).
+    """
+    from hormodular.robots import load_robot
+
+    entries = json.loads(path.read_text())["fasteners"]
+
+    def cost(entry: dict) -> Decimal:
+        ids = [f"{entry['kind']}-{entry['size'].lower()}x{entry['length_mm']:g}"]
+        for what, standard in (("nut", "iso4032"), ("washer", "iso7089")):
+            if entry.get(what):
+                size = entry[what]["size"].lower()
+                ids.append(f"m3-{what}" if size == "m3" else f"{standard}-{size}")
+        return sum((_unit(catalog, i) for i in ids), Decimal(0))
+
+    model = load_robot(robot)
+    total = len(model.modules) * sum(cost(e) for e in entries if e.get("connector") is None)
+    for link in model.links:
+        face = link.connector if link.remote_connector == 2 else link.remote_connector
+        total += sum(cost(e) for e in entries if e.get("connector") == face)
+    return total
 
 
 def test_sg90_lowers_cost_by_servo_difference_plus_filament_saved(parts_json) -> None:
@@ -37,17 +56,18 @@ def test_sg90_lowers_cost_by_servo_difference_plus_filament_saved(parts_json) ->
     sg90 = bom_report(
         "MultiDof-7-tripod", servo="towerpro-sg90", parts_json=parts_json["towerpro-sg90"]
     )
-    # 7 modules: below every price break (10 servos, 100 screws/nuts/washers).
+    # 7 modules: below every price break (10 servos, 100 screws/nuts/washers); the
+    # hardware comes from each servo's CAD fastener list (issue #21).
     servo_saving = _unit(catalog, "futaba-s3003") - _unit(catalog, "towerpro-sg90")
     density = Decimal(catalog["filament"]["density_g_cm3"])
     grams_saved = _printed_mass_g(parts_json["futaba3003s"], density) - _printed_mass_g(
         parts_json["towerpro-sg90"], density
     )
     filament_saving = grams_saved * Decimal(catalog["filament"]["price_per_kg"]) / 1000
-    per_screw = sum(_unit(catalog, i) for i in ("m3x10-screw", "m3-nut", "m3-washer"))
-    screws = {s: _screw_count(s) for s in ("futaba3003s", "towerpro-sg90")}
-    fastener_saving = (screws["futaba3003s"] - screws["towerpro-sg90"]) * per_screw
-    expected = 7 * (servo_saving + filament_saving + fastener_saving)
+    fastener_saving = _hardware_cost(
+        catalog, parts_json["futaba3003s"], "MultiDof-7-tripod"
+    ) - _hardware_cost(catalog, parts_json["towerpro-sg90"], "MultiDof-7-tripod")
+    expected = 7 * (servo_saving + filament_saving) + fastener_saving
     assert grams_saved > 0
     assert abs(futaba.priced.total_exact - sg90.priced.total_exact - expected) < Decimal("1e-15")
     assert abs((futaba.total - sg90.total) - expected) <= Decimal("0.01")
