@@ -150,6 +150,11 @@ class ModuleLayout:
         return min(self.half_width_mm, self.side_mm / 2)
 
     @property
+    def pivot_face_x_mm(self) -> float:
+        """x of the left connector face (the upper pivot ear's outer face, as trimmed)."""
+        return max(self.upper_pivot_ear_x_mm[0], -self.side_connector_offset_mm)
+
+    @property
     def hinge_height_mm(self) -> float:
         """Height of the hinge axis above the floor when the module lies on a side."""
         return self.side_mm / 2
@@ -230,7 +235,10 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
             source=pcb.name,
             field="side_mm",
         )
-    upper_pivot = (-c2, -c2 + pivot_ear)
+    # A stack wider than the base is trimmed on the pivot side only, so the horn stays
+    # flush with (never proud of) the right connector face.
+    right = min(c2, side / 2)
+    upper_pivot = (right - width, right - width + pivot_ear)
     bottom = upper_pivot[1] + fit.ear_clearance_mm + wall
     lower_pivot = (upper_pivot[1] + fit.ear_clearance_mm, bottom - fit.servo_bottom_clearance_mm)
     if lower_pivot[1] - lower_pivot[0] < MIN_WALL_MM + 0.3:
@@ -245,7 +253,7 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
         raise CadError(
             "tabs too low: no room for the mount ear", source=servo.name, field="tabs.height_mm"
         )
-    horn_ear_x = (top + fit.servo_top_clearance_mm, c2)
+    horn_ear_x = (top + fit.servo_top_clearance_mm, right)
     seat = top + servo.horn_distance_mm
 
     base_inner = axis_to_end - wall

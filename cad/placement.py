@@ -285,7 +285,7 @@ def _pivot_screw(world: _World, table: FastenerTable) -> tuple[Fastener, Fastene
     """The pivot: head sunk in the upper pivot ear, longest length that clears the servo."""
     layout = world.layout
     fit = layout.fit
-    px0, px1 = layout.upper_pivot_ear_x_mm
+    px0, px1 = layout.pivot_face_x_mm, layout.upper_pivot_ear_x_mm[1]
     for kind, size in PIVOT_CANDIDATES:
         screw = table.screw(kind, size)
         if screw.head_diameter_mm > fit.pivot_head_diameter_mm + 1e-9:

@@ -24,6 +24,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="ROBOT",
         help="validate a bundled name or robot file and print it in the native YAML format",
     )
+    parser.add_argument(
+        "--sweep",
+        action="store_true",
+        help="with --check: turn each joint alone (the others at zero) in the simulator's "
+        "collision shapes and print its collision-free range",
+    )
+    parser.add_argument(
+        "--servo",
+        default="futaba3003s",
+        help="servo the modules are built with for --sweep (default: futaba3003s)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -37,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
         robot = load_robot(args.check)
         for problem in facing_problems(robot):
             log.warning("%s: connector faces do not face each other: %s", robot.name, problem)
+        if args.sweep:
+            return _sweep(robot, args)
         if args.json:
             print(json.dumps({"name": robot.name, "modules": robot.module_count}))
         else:
@@ -52,4 +65,32 @@ def run(args: argparse.Namespace) -> int:
     print(f"{'robot':<{width}}  modules")
     for row in rows:
         print(f"{row['name']:<{width}}  {row['modules']:>7}")
+    return 0
+
+
+def _sweep(robot, args: argparse.Namespace) -> int:
+    """Print each joint's collision-free range (``--check ROBOT --sweep``)."""
+    from hormodular.cad import load_servo
+    from hormodular.sim.joint_ranges import joint_ranges
+
+    ranges = joint_ranges(robot, load_servo(args.servo))
+    ranges.sort(key=lambda r: r.module)
+    if args.json:
+        rows = [
+            {
+                "joint": r.joint,
+                "module": r.module,
+                "lower_deg": r.lower_deg,
+                "upper_deg": r.upper_deg,
+                "stopped_by": [list(s) if s else None for s in r.stopped_by],
+            }
+            for r in ranges
+        ]
+        print(json.dumps({"name": robot.name, "servo": args.servo, "joints": rows}))
+        return 0
+    print(f"{robot.name} ({args.servo}): collision-free range of each joint, others at zero")
+    for r in ranges:
+        stops = [f"{a}/{b}" for a, b in (s for s in r.stopped_by if s)]
+        note = f"  stopped by {', '.join(stops)}" if stops else ""
+        print(f"{r.joint:<8} {r.lower_deg:+6.0f} .. {r.upper_deg:+4.0f} deg{note}")
     return 0

@@ -276,3 +276,16 @@ def test_the_sampled_sweep_finds_the_audit_s_colliding_connector_screw():
     holder = module.lower() + module.servo_solid()
     hits = [a for a in SWEEP_DEG if (solid.rotate([float(a), 0, 0]) ^ holder).volume() > 1e-3]
     assert hits and min(abs(a) for a in hits) < 30
+
+
+@pytest.mark.parametrize("servo_name", ["futaba3003s", "towerpro-sg90"])
+def test_horns_and_heads_stay_below_their_connector_faces(servo_name):
+    # Issue #21, item 5: the SG90 horn stood 0.17 mm proud of the right face.
+    module = REPYModule(load_servo(servo_name))
+    s = module.side_connector_offset_mm
+    for horn in module.horns:
+        top = horn_solid(module.layout, module.servo.horn(horn)).bounding_box()[3]
+        assert top <= s + 1e-6, (horn, top - s)
+    pivot = next(f for f in module.fasteners() if f.name == "pivot")
+    head_top = pivot.origin_mm[0] - pivot.screw.head_height_mm
+    assert head_top >= -s + 0.1  # sunk at least 0.1 mm below the left face
