@@ -132,9 +132,10 @@ def lower_half(layout: ModuleLayout, holes: HolePlan | None = None) -> Manifold:
     )
     mount = prism_x(ear, *layout.mount_ear_x_mm)
     mount = subtract(mount, _servo_opening(layout, holes.tab_slot_radius_mm))
+    ear_ranges = [layout.lower_pivot_ear_x_mm, layout.mount_ear_x_mm]
     ears = subtract(
         union([pivot, mount]),
-        _access_bores(layout, -1.0, holes, [layout.lower_pivot_ear_x_mm, layout.mount_ear_x_mm]),
+        [*_access_bores(layout, -1.0, holes, ear_ranges), *_base_room(layout, 1.0, ear_ranges)],
     )
     return union([base, ears]) ^ envelope(layout)
 
@@ -202,9 +203,10 @@ def upper_half(layout: ModuleLayout, horn: Horn, holes: HolePlan | None = None) 
         prism_x(horn_outline(layout, horn, fit.horn_clearance_mm), layout.horn_seat_x_mm, hx1 + 1.0)
     )
     horn_ear = subtract(prism_x(ear, hx0, hx1), horn_cutters)
+    ear_ranges = [layout.upper_pivot_ear_x_mm, layout.horn_ear_x_mm]
     ears = subtract(
         union([pivot, horn_ear]),
-        _access_bores(layout, 1.0, holes, [layout.upper_pivot_ear_x_mm, layout.horn_ear_x_mm]),
+        [*_access_bores(layout, 1.0, holes, ear_ranges), *_base_room(layout, -1.0, ear_ranges)],
     )
     return union([base, ears]) ^ envelope(layout)
 
@@ -237,6 +239,36 @@ def _access_bores(
                 continue
             zs = (z - ACCESS_RADIUS_MM, far) if z > 0 else (-far, z + ACCESS_RADIUS_MM)
             cutters.append(box((e0 - _EPS, e1 + _EPS), (y0 - _EPS, y1 + _EPS), zs))
+    return cutters
+
+
+def _base_room(
+    layout: ModuleLayout, side: float, ears: list[tuple[float, float]]
+) -> list[Manifold]:
+    """Where the other half's ears would sweep through the room behind a base's holes.
+
+    ``side`` is +1 for the front base (cut from the lower ears), -1 for the back base
+    (cut from the upper ears); ``ears`` the x ranges of the ear plates cut. The halves
+    turn ±90° about the hinge; on a short module one half's ear corners pass behind the
+    other half's base, where the connector's screw heads or nuts sit. The access bore
+    behind each of that base's holes, swept over the joint range
+    (:func:`hormodular.cad.sweep.swept_section`), is cut through the whole thickness of
+    every ear plate it reaches (no sliver is left at the plate's side).
+    """
+    from hormodular.cad.sweep import swept_section
+
+    inner = side * layout.base_inner_y_mm
+    y0, y1 = sorted((inner, inner - side * ACCESS_DEPTH_MM))
+    cutters = []
+    for x, z in layout.connector_holes_mm:
+        section = None
+        for e0, e1 in ears:
+            if e1 <= x - ACCESS_RADIUS_MM or e0 >= x + ACCESS_RADIUS_MM:
+                continue
+            if section is None:
+                bore = rectangle(y0, y1, z - ACCESS_RADIUS_MM, z + ACCESS_RADIUS_MM)
+                section = swept_section(bore)
+            cutters.append(prism_x(section, e0 - _EPS, e1 + _EPS))
     return cutters
 
 

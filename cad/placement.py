@@ -382,6 +382,8 @@ def _receiving_face(
                 found = (fastener, check)
                 break
         if found is None:
+            found = _from_this_side(world, table, connector, index, centre, inner, normal, wall)
+        if found is None:
             raise CadError(
                 "no screw joins this hole to a back face (no room for a nut, "
                 "a self-tapping thread or the screw's tip)",
@@ -390,6 +392,73 @@ def _receiving_face(
             )
         result.append(found)
     return result
+
+
+def _from_this_side(
+    world: _World,
+    table: FastenerTable,
+    connector: int,
+    index: int,
+    centre: np.ndarray,
+    inner: np.ndarray,
+    normal: np.ndarray,
+    wall: float,
+) -> tuple[Fastener, FastenerCheck] | None:
+    """Last resort: the screw put in from this face's side, its nut in the partner's back.
+
+    For a face too thin for a self-tapping thread whose inside has room for a head
+    but not for a nut and the screw's tail (a thin front base the lower ear sweeps by).
+    """
+    layout = world.layout
+    screw = table.screw(*CONNECTOR_CANDIDATES[0])
+    nut = table.nut(screw.size)
+    partner_wall = layout.wall_mm
+    length = screw.shortest(wall + partner_wall + nut.height_mm) if nut else None
+    if nut is None or length is None:
+        return None
+    fastener = Fastener(
+        name=f"connector-{connector}-hole-{index}",
+        screw=screw,
+        length_mm=length,
+        link="upper",
+        origin_mm=tuple(float(v) for v in inner),
+        axis=tuple(float(v) for v in normal),
+        nut=PlacedNut(nut, tuple(float(v) for v in centre + normal * partner_wall)),
+        connector=connector,
+        role="connector",
+        engaged_mm=nut.height_mm,
+        rule="nut (in the partner's back): tip at least flush with the nut",
+    )
+    tail = length - wall - partner_wall - nut.height_mm
+    key = ("nut-at-back", screw.size, length)
+    if key not in world.heads_at_back:
+        # The nut and the screw's tail inside the partner's back base, as one block.
+        block = replace(
+            screw, head_diameter_mm=nut.across_corners_mm, head_height_mm=nut.height_mm + tail
+        )
+        world.heads_at_back[key] = all(
+            _check(
+                world,
+                replace(
+                    fastener,
+                    name=f"{fastener.name}-nut-at-back",
+                    screw=block,
+                    link="lower",
+                    origin_mm=tuple(float(v) for v in seat),
+                    axis=(0.0, -1.0, 0.0),
+                    length_mm=partner_wall,
+                    nut=None,
+                    connector=2,
+                ),
+                clip=_face_clip(layout, 2),
+            )
+            is not None
+            for seat in _back_face_positions(world)
+        )
+    if not world.heads_at_back[key]:
+        return None
+    check = _check(world, fastener, clip=_face_clip(layout, connector))
+    return None if check is None else (fastener, check)
 
 
 def _head_fits_at_back(world: _World, fastener: Fastener, back_heads: list[np.ndarray]) -> bool:

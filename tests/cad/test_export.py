@@ -148,7 +148,7 @@ def test_cli_build_with_a_board_file(tmp_path, capsys):
     board = tmp_path / "board.yaml"
     board.write_text(
         "name: wide\nside_mm: 51.0\nthickness_mm: 1.6\nholes:\n"
-        "  - {x_mm: 18.0, y_mm: 18.0, diameter_mm: 3.0}\n",
+        "  - {x_mm: 20.0, y_mm: 20.0, diameter_mm: 3.0}\n",
         encoding="utf-8",
     )
     code = main(
@@ -169,9 +169,10 @@ def test_cli_build_with_a_board_file(tmp_path, capsys):
     # Cross-section = board + 2 × 1.5 mm (digest: PCB side + 3 mm).
     assert document["pcb"] == "wide" and document["module"]["cross_section_mm"] == 54.0
     lower = trimesh.load(tmp_path / "o" / "visual" / "lower.stl")
-    # The board's own hole at (18, 18) is drilled through the lower base as well.
+    # The board's own hole at (20, 20) is drilled through the lower base as well (it
+    # keeps a printable wall to the Ø3.4 connector hole at (15, 15)).
     hits = lower.ray.intersects_any(
-        [[18.0, -50.0, 18.0], [18.0, -50.0, 12.0]], [[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
+        [[20.0, -50.0, 20.0], [20.0, -50.0, 14.0]], [[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
     )
     assert hits.tolist() == [False, True]
 
