@@ -45,6 +45,7 @@ from hormodular.cad.fasteners import (
     SELF_TAP_ENGAGEMENT_D,
     Fastener,
     FastenerTable,
+    NutSpec,
     PlacedNut,
     Prism,
     ScrewSpec,
@@ -416,18 +417,8 @@ def _from_this_side(
     length = screw.shortest(wall + partner_wall + nut.height_mm) if nut else None
     if nut is None or length is None:
         return None
-    fastener = Fastener(
-        name=f"connector-{connector}-hole-{index}",
-        screw=screw,
-        length_mm=length,
-        link="upper",
-        origin_mm=tuple(float(v) for v in inner),
-        axis=tuple(float(v) for v in normal),
-        nut=PlacedNut(nut, tuple(float(v) for v in centre + normal * partner_wall)),
-        connector=connector,
-        role="connector",
-        engaged_mm=nut.height_mm,
-        rule="nut (in the partner's back): tip at least flush with the nut",
+    fastener = _nut_in_partner(
+        screw, nut, length, "upper", connector, index, centre, normal, wall, partner_wall
     )
     tail = length - wall - partner_wall - nut.height_mm
     key = ("nut-at-back", screw.size, length)
@@ -459,6 +450,39 @@ def _from_this_side(
         return None
     check = _check(world, fastener, clip=_face_clip(layout, connector))
     return None if check is None else (fastener, check)
+
+
+def _nut_in_partner(
+    screw: ScrewSpec,
+    nut: NutSpec,
+    length: float,
+    link: str,
+    connector: int,
+    index: int,
+    centre: np.ndarray,
+    normal: np.ndarray,
+    wall: float,
+    partner_wall: float,
+) -> Fastener:
+    """A connector screw put in from inside this module, its nut in the partner module.
+
+    ``centre`` is the hole centre on the face, ``normal`` the face's outward normal,
+    ``wall`` this face's thickness (the head bears on its inside), ``partner_wall``
+    the partner's (its nut bears on the partner's inside).
+    """
+    return Fastener(
+        name=f"connector-{connector}-hole-{index}",
+        screw=screw,
+        length_mm=length,
+        link=link,
+        origin_mm=tuple(float(v) for v in centre - normal * wall),
+        axis=tuple(float(v) for v in normal),
+        nut=PlacedNut(nut, tuple(float(v) for v in centre + normal * partner_wall)),
+        connector=connector,
+        role="connector",
+        engaged_mm=nut.height_mm,
+        rule="nut (in the partner): tip at least flush with the nut",
+    )
 
 
 def _head_fits_at_back(world: _World, fastener: Fastener, back_heads: list[np.ndarray]) -> bool:
@@ -557,19 +581,8 @@ def _back_face(world: _World, table: FastenerTable) -> list[tuple[Fastener, Fast
         raise CadError("no standard length joins two back faces", source=layout.servo.name)
     result = []
     for index, centre in enumerate(centres):
-        seat = centre - normal * wall
-        fastener = Fastener(
-            name=f"connector-2-hole-{index}",
-            screw=screw,
-            length_mm=length,
-            link="lower",
-            origin_mm=tuple(float(v) for v in seat),
-            axis=tuple(float(v) for v in normal),
-            nut=PlacedNut(nut, tuple(float(v) for v in centre + normal * wall)),
-            connector=2,
-            role="connector",
-            engaged_mm=nut.height_mm,
-            rule="nut: tip at least flush with the nut",
+        fastener = _nut_in_partner(
+            screw, nut, length, "lower", 2, index, centre, normal, wall, wall
         )
         check = _check(world, fastener, clip=_face_clip(layout, 2))
         if check is None:
