@@ -216,7 +216,7 @@ class Fastener:
             "head_height_mm": self.screw.head_height_mm,
             "link": self.link,
             "origin_mm": [_r(v) for v in self.origin_mm],
-            "axis": [float(v) for v in self.axis],
+            "axis": [float(v) + 0.0 for v in self.axis],
             "self_tapping": self.screw.self_tapping,
             "nut": None,
         }
