@@ -59,6 +59,8 @@ def _build(args: argparse.Namespace) -> int:
                     "out": str(result.out_dir),
                     "erc": result.erc.summary(),
                     "drc": result.drc.summary(),
+                    "fab": result.fab.summary(),
+                    "fab_warnings": result.fab.warnings,
                     "seconds": round(result.seconds, 1),
                     "files": [str(f.path) for f in result.files],
                 }
@@ -67,6 +69,9 @@ def _build(args: argparse.Namespace) -> int:
     else:
         print(result.erc.summary())
         print(result.drc.summary())
+        print(result.fab.summary())
+        for warning in result.fab.warnings:
+            print(f"  warning: {warning}")
         for exported in result.files:
             print(f"{exported.path}  ({exported.description})")
     return 0

@@ -1,8 +1,11 @@
 """Check the KiCad project and export everything a board house and an assembler need.
 
-:func:`export_board` runs ERC and DRC (failing with the violations listed), then Gerbers +
-job file, Excellon drill + map, pick-and-place CSV, grouped BOM CSV, schematic PDF, top and
-bottom renders and a STEP model. The work happens in a copy of the project in a temporary
+:func:`export_board` runs ERC and DRC (failing with the violations listed), then the fab
+package (:mod:`hormodular.pcb.fab`: Gerbers, Excellon, job file, IPC-D-356, placement and
+assembly BOM, zipped), checks it with gerbonara (:mod:`hormodular.pcb.fabcheck`, failing
+with the problems listed), and writes the grouped parts list, the schematic PDF, KiCad's top
+and bottom renders, the same two sides drawn from the Gerbers, and a STEP model. The work
+happens in a copy of the project in a temporary
 folder (kicad-cli leaves caches next to the files it reads) and the finished folder replaces
 the output folder in one rename, so a failed run never leaves a half-written export.
 """
@@ -15,26 +18,20 @@ import os
 import shutil
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from hormodular.cad import load_pcb
 from hormodular.pcb.errors import PcbError
+from hormodular.pcb.fab import ZIP_NAME, write_fab_package
+from hormodular.pcb.fabcheck import BoardSpec, FabReport, check_fab_package, schematic_netlist
+from hormodular.pcb.fabimages import write_fab_images
 from hormodular.pcb.kicad import CheckReport, read_report, run_drc, run_erc, run_kicad
+from hormodular.pcb.outline import CAD_PCB_NAME
 from hormodular.pcb.project import PROJECT_DIR, PROJECT_NAME
 
 log = logging.getLogger("hormodular.pcb")
 
-GERBER_LAYERS = (
-    "F.Cu",
-    "B.Cu",
-    "F.Paste",
-    "B.Paste",
-    "F.SilkS",
-    "B.SilkS",
-    "F.Mask",
-    "B.Mask",
-    "Edge.Cuts",
-)
 BOM_FIELDS = "Reference,Value,Footprint,MPN,Manufacturer,BOM line,${QUANTITY}"
 BOM_LABELS = "Reference,Value,Footprint,MPN,Manufacturer,BOM line,Quantity"
 
@@ -56,6 +53,8 @@ class BoardExport:
     erc: CheckReport
     drc: CheckReport
     seconds: float
+    #: What gerbonara found in the fab package (problems stop the export; warnings stay).
+    fab: FabReport
 
 
 def _check(report: CheckReport) -> None:
@@ -104,12 +103,13 @@ def export_board(
         except PcbError:
             _keep_reports(reports, out_dir)
             raise
-        files = _exports(sch, pcb, stage, render_size)
+        files, fab_check = _exports(sch, pcb, stage, render_size)
         files.insert(0, ExportedFile(reports / "drc.json", "DRC report (JSON)"))
         files.insert(0, ExportedFile(reports / "erc.json", "ERC report (JSON)"))
         summary = {
             "erc": erc.summary(),
             "drc": drc.summary(),
+            "fab": fab_check.summary(),
             "files": [
                 {"path": str(f.path.relative_to(stage)), "description": f.description}
                 for f in files
@@ -128,6 +128,7 @@ def export_board(
         erc=_moved(erc, stage, out_dir),
         drc=_moved(drc, stage, out_dir),
         seconds=time.perf_counter() - start,
+        fab=fab_check,
     )
 
 
@@ -152,7 +153,15 @@ def load_export(out_dir: Path) -> BoardExport:
         erc=read_report("erc", Path(out_dir) / "reports" / "erc.json"),
         drc=read_report("drc", Path(out_dir) / "reports" / "drc.json"),
         seconds=0.0,
+        fab=_read_fab_report(Path(out_dir) / "reports" / "fabcheck.json"),
     )
+
+
+def _read_fab_report(path: Path) -> FabReport:
+    try:
+        return FabReport(**json.loads(path.read_text(encoding="utf-8")))
+    except (OSError, ValueError, TypeError) as error:
+        raise PcbError(f"cannot read the fab check report: {error}", source=str(path)) from error
 
 
 def _moved(report: CheckReport, stage: Path, out_dir: Path) -> CheckReport:
@@ -173,43 +182,26 @@ def _keep_reports(reports: Path, out_dir: Path) -> None:
         shutil.copy2(report, target / report.name)
 
 
-def _exports(sch: Path, pcb: Path, stage: Path, render_size: int) -> list[ExportedFile]:
+def _exports(
+    sch: Path, pcb: Path, stage: Path, render_size: int
+) -> tuple[list[ExportedFile], FabReport]:
     files: list[ExportedFile] = []
-    gerbers = stage / "gerbers"
-    gerbers.mkdir()
-    _run(
-        [
-            "pcb",
-            "export",
-            "gerbers",
-            "--layers",
-            ",".join(GERBER_LAYERS),
-            "-o",
-            f"{gerbers}/",
-            str(pcb),
-        ],
-        "gerber export",
+    fab = stage / "fab"
+    files.extend(ExportedFile(path, what) for path, what in write_fab_package(pcb, sch, fab))
+    fab_check = check_fab_package(
+        fab / ZIP_NAME,
+        fab / "pos.csv",
+        board=BoardSpec.from_pcb(load_pcb(CAD_PCB_NAME)),
+        netlist=schematic_netlist(sch),
     )
-    _run(
-        [
-            "pcb", "export", "drill", "--format", "excellon", "--drill-origin", "plot",
-            "--excellon-units", "mm", "--excellon-separate-th", "--generate-map",
-            "--map-format", "pdf", "-o", f"{gerbers}/", str(pcb),
-        ],
-        "drill export",
-    )  # fmt: skip
-    for path in sorted(gerbers.iterdir()):
-        files.append(ExportedFile(path, _describe_fab_file(path)))
-    place = stage / "assembly" / f"{PROJECT_NAME}-pos.csv"
-    place.parent.mkdir()
-    _run(
-        [
-            "pcb", "export", "pos", "--format", "csv", "--units", "mm", "--side", "both",
-            "--use-drill-file-origin", "-o", str(place), str(pcb),
-        ],
-        "position export",
-    )  # fmt: skip
-    files.append(ExportedFile(place, "pick-and-place positions (mm, board centre origin)"))
+    if not fab_check.ok:
+        raise PcbError(
+            f"{fab_check.summary()}:\n  " + "\n  ".join(fab_check.problems), source=ZIP_NAME
+        )
+    report = stage / "reports" / "fabcheck.json"
+    report.write_text(json.dumps(asdict(fab_check), indent=2) + "\n", encoding="utf-8")
+    files.append(ExportedFile(report, "fab check by gerbonara (JSON)"))
+    (stage / "assembly").mkdir()
     bom = stage / "assembly" / f"{PROJECT_NAME}-bom.csv"
     _run(
         [
@@ -234,19 +226,12 @@ def _exports(sch: Path, pcb: Path, stage: Path, render_size: int) -> list[Export
             f"{side} render",
         )  # fmt: skip
         files.append(ExportedFile(png, f"board render, {side} side"))
+    drawn = write_fab_images(fab / ZIP_NAME, stage / "docs", size=render_size, prefix="hormodular-")
+    for png in drawn:
+        side = "top" if png.name.endswith("top.png") else "bottom"
+        files.append(ExportedFile(png, f"board drawn from the Gerbers, {side} side"))
     step = stage / "3d" / f"{PROJECT_NAME}.step"
     step.parent.mkdir()
     _run(["pcb", "export", "step", "--drill-origin", "--force", "-o", str(step), str(pcb)], "STEP")
     files.append(ExportedFile(step, "board STEP model (board-centre origin)"))
-    return files
-
-
-def _describe_fab_file(path: Path) -> str:
-    name = path.name
-    if name.endswith(".gbrjob"):
-        return "Gerber job file"
-    if name.endswith(".drl"):
-        return "Excellon drill file (" + ("non-plated" if "NPTH" in name else "plated") + ")"
-    if name.endswith(".pdf"):
-        return "drill map"
-    return "Gerber layer"
+    return files, fab_check

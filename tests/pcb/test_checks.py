@@ -74,15 +74,17 @@ def test_plated_drill_count_is_through_hole_pins_plus_vias(board_export, board_f
 
 
 def test_position_file_matches_placement(board_export):
-    rows = list(csv.DictReader(_file(board_export, r"-pos\.csv$").open()))
-    by_ref = {row["Ref"]: row for row in rows}
+    rows = list(csv.DictReader(_file(board_export, r"^pos\.csv$").open()))
+    by_ref = {row["Designator"]: row for row in rows}
     circuit = load_circuit()
     assert set(by_ref) == {p.reference for p in circuit.parts}
     for part in circuit.parts:
         row = by_ref[part.reference]
-        assert float(row["PosX"]) == pytest.approx(part.x_mm, abs=1e-3)
-        assert float(row["PosY"]) == pytest.approx(part.y_mm, abs=1e-3)
-        assert row["Side"] == "top"
+        # the circuit description's board frame: mm from the centre, y up
+        assert float(row["Mid X"]) == pytest.approx(part.x_mm, abs=1e-3)
+        assert float(row["Mid Y"]) == pytest.approx(part.y_mm, abs=1e-3)
+        assert row["Layer"] == "T"
+        assert row["Val"] == part.value
 
 
 def test_bom_csv_is_the_board_bom(board_export):
@@ -95,9 +97,9 @@ def test_bom_csv_is_the_board_bom(board_export):
 def test_other_outputs_exist_and_have_their_format(board_export):
     assert _file(board_export, r"schematic\.pdf$").read_bytes().startswith(b"%PDF")
     for side in ("top", "bottom"):
-        assert _file(board_export, rf"-{side}\.png$").read_bytes().startswith(b"\x89PNG")
+        assert _file(board_export, rf"hormodular-{side}\.png$").read_bytes().startswith(b"\x89PNG")
     assert _file(board_export, r"\.step$").read_text().startswith("ISO-10303-21")
-    assert len(list(board_export.out_dir.glob("gerbers/*-drl_map.pdf"))) == 2
+    assert len(list(board_export.out_dir.glob("fab/gerber/*-drl_map.gbr"))) == 2
 
 
 def test_failed_check_stops_the_export_and_lists_violations(tmp_path, capsys):
@@ -122,4 +124,4 @@ def test_failed_check_stops_the_export_and_lists_violations(tmp_path, capsys):
     assert "power_pin_not_driven" in error and "U2 Pin 1" in error
     assert "unconnected_wire_endpoint" in error
     assert (out / "reports" / "erc.json").is_file()
-    assert not (out / "gerbers").exists()
+    assert not (out / "fab").exists()
