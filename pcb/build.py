@@ -17,7 +17,8 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     """
     with progress(total=1, description="pcb", json_lines=json_lines) as bar:
         result = export_board(Path(out) / "pcb", render_size=STAGE_RENDER_SIZE)
-        bar.update(stage="pcb", erc=result.erc.summary(), drc=result.drc.summary())
+        summaries = {"erc": result.erc.summary(), "drc": result.drc.summary()}
+        bar.update(stage="pcb", **summaries, fab=result.fab.summary())
     return [Artifact(f.path, f.description) for f in result.files]
 
 

@@ -39,9 +39,25 @@ def test_build_and_drill_examples_match_the_export(board_export):
     build = blocks["hormodular pcb build --out build/pcb"]
     assert build[0] == board_export.erc.summary()
     assert build[1] == board_export.drc.summary()
-    shown_files = [line.split("  (")[0] for line in build[2:] if line != "..."]
+    assert build[2].startswith("fab check (gerbonara): ok;")
+    assert board_export.fab.summary().startswith("fab check (gerbonara): ok;")
+    files = [line for line in build[3:] if not line.startswith("  warning:")]
+    shown_files = [line.split("  (")[0] for line in files if line != "..."]
     exported = {f"build/pcb/{f.path.relative_to(board_export.out_dir)}" for f in board_export.files}
     assert set(shown_files) <= exported
     drill = next(f.path for f in board_export.files if f.path.name.endswith("NPTH.drl"))
     text = [line for line in drill.read_text().splitlines() if not line.startswith(";")]
-    assert text == blocks["grep -v '^;' build/pcb/gerbers/hormodular-NPTH.drl"]
+    assert text == blocks["grep -v '^;' build/pcb/fab/gerber/hormodular-NPTH.drl"]
+
+
+@pytest.mark.slow
+def test_fab_check_example_runs(board_export, capsys):
+    block = next(
+        b for b in re.findall(r"```python\n(.*?)```", DOC.read_text(), re.S) if "check_fab" in b
+    )
+    repo = DOC.parents[1]
+    code = block.replace('"build/pcb', f'"{board_export.out_dir}').replace(
+        '"pcb/project', f'"{repo}/pcb/project'
+    )
+    exec(compile(code, str(DOC), "exec"), {})
+    assert capsys.readouterr().out.startswith("fab check (gerbonara): ok;")
