@@ -33,7 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bom.add_argument("--json", action="store_true", help="JSON list on stdout")
     bom.set_defaults(func=_bom)
 
-    images = commands.add_parser("images", help="write the documentation renders")
+    images = commands.add_parser(
+        "images", help="write the documentation pictures (KiCad renders, drawn from the Gerbers)"
+    )
     images.add_argument("--out", type=Path, default=Path("docs/img"), help="image folder")
     images.add_argument("--size", type=int, default=640, help="width/height, px")
     images.set_defaults(func=_images)

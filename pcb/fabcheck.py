@@ -478,11 +478,7 @@ def _check_job(report: FabReport, archive: Path, board: Polygon, copper_layers: 
 
 
 def _open_stack(archive: Path) -> LayerStack:
-    with warnings.catch_warnings():
-        # KiCad's Excellon header puts G90 after the header end and its RoundRect apertures
-        # carry a spare parameter; both harmless, gerbonara warns.
-        warnings.simplefilter("ignore")
-        return LayerStack.open(archive)
+    return LayerStack.open(archive)
 
 
 def _find_netlist(archive: Path) -> Netlist | None:
@@ -504,6 +500,16 @@ def check_fab_package(
     Raises:
         PcbError: ``archive`` is no zip gerbonara can read.
     """
+    with warnings.catch_warnings():
+        # KiCad's Excellon header puts G90 after the header end and its RoundRect apertures
+        # carry a spare parameter; both harmless, and gerbonara warns about them.
+        warnings.simplefilter("ignore")
+        return _check_package(archive, pos, board, netlist)
+
+
+def _check_package(
+    archive: Path, pos: Path, board: BoardSpec, netlist: SchematicNetlist
+) -> FabReport:
     report = FabReport()
     try:
         stack = _open_stack(archive)

@@ -48,18 +48,20 @@ def write_fab_images(
     Raises:
         PcbError: gerbonara cannot read the zip or Chromium is missing or failed.
     """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # KiCad's G90 after the drill header, macro params
-        try:
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # see hormodular.pcb.fabcheck
             stack = LayerStack.open(archive)
-        except (OSError, ValueError) as error:
-            raise PcbError(f"gerbonara cannot read {archive.name}: {error}") from error
+    except (OSError, ValueError) as error:
+        raise PcbError(f"gerbonara cannot read {archive.name}: {error}") from error
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     with tempfile.TemporaryDirectory(prefix="hormodular-fab-img-") as folder:
         for side in ("top", "bottom"):
             svg = Path(folder) / f"{side}.svg"
-            svg.write_text(_svg(stack, side, size), encoding="utf-8")
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # see hormodular.pcb.fabcheck
+                svg.write_text(_svg(stack, side, size), encoding="utf-8")
             final = out_dir / f"{prefix}fab-{side}.png"
             fd, tmp_name = tempfile.mkstemp(prefix=".fab-", suffix=".png", dir=out_dir)
             os.close(fd)

@@ -166,3 +166,22 @@ def test_pictures_drawn_from_the_gerbers(board_export):
 def test_copper_keeps_clear_of_the_board_edge(board_export):
     assert not board_export.fab.warnings
     assert board_export.fab.edge_clearance_mm >= 0.2
+
+
+def test_board_whose_fab_frame_is_off_centre_fails_the_build(tmp_path, capsys):
+    from hormodular.cli import main
+
+    project = tmp_path / "project"
+    shutil.copytree(PROJECT_DIR, project)
+    board_file = project / "hormodular.kicad_pcb"
+    text = board_file.read_text()
+    assert text.count("(aux_axis_origin 100 100)") == 1
+    # ERC and DRC do not look at the drill/aux origin; the fab files all move with it
+    board_file.write_text(text.replace("(aux_axis_origin 100 100)", "(aux_axis_origin 90 100)"))
+    out = tmp_path / "out"
+    status = main(["pcb", "build", "--project", str(project), "--out", str(out)])
+    error = capsys.readouterr().err
+    assert status == 2
+    assert "hormodular: error: hormodular-fab.zip: fab check (gerbonara): 1 problem(s)" in error
+    assert "Edge.Cuts outline is centred at (10.000, 0.000), not at the origin" in error
+    assert not (out / "fab").exists()
