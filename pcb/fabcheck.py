@@ -373,6 +373,9 @@ def _check_ipc_nets(report: FabReport, records: list[_Record], expected: Schemat
     wrong = []
     for name, net_pins in sorted(expected.nets.items()):
         found = {ipc_net[pin] for pin in net_pins if pin in ipc_net}
+        if not found:
+            wrong.append(f"{name} has no pad in the IPC-D-356 netlist")
+            continue
         if len(found) != 1 or None in found:
             wrong.append(f"{name} is split over IPC nets {sorted(map(str, found))}")
             continue
@@ -392,8 +395,9 @@ def _check_ipc_nets(report: FabReport, records: list[_Record], expected: Schemat
 def _pos_rows(report: FabReport, pos: Path) -> list[tuple[str, float, float, str]]:
     try:
         with pos.open(newline="", encoding="utf-8") as stream:
-            rows = list(csv.DictReader(stream))
-            header = rows[0].keys() if rows else []
+            reader = csv.DictReader(stream)
+            rows = list(reader)
+            header = reader.fieldnames or []
     except OSError as error:
         report.problems.append(f"cannot read {pos.name}: {error}")
         return []
