@@ -33,7 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bom.add_argument("--json", action="store_true", help="JSON list on stdout")
     bom.set_defaults(func=_bom)
 
-    images = commands.add_parser("images", help="write the documentation renders")
+    images = commands.add_parser(
+        "images", help="write the documentation pictures (KiCad renders, drawn from the Gerbers)"
+    )
     images.add_argument("--out", type=Path, default=Path("docs/img"), help="image folder")
     images.add_argument("--size", type=int, default=640, help="width/height, px")
     images.set_defaults(func=_images)
@@ -59,6 +61,8 @@ def _build(args: argparse.Namespace) -> int:
                     "out": str(result.out_dir),
                     "erc": result.erc.summary(),
                     "drc": result.drc.summary(),
+                    "fab": result.fab.summary(),
+                    "fab_warnings": result.fab.warnings,
                     "seconds": round(result.seconds, 1),
                     "files": [str(f.path) for f in result.files],
                 }
@@ -67,6 +71,9 @@ def _build(args: argparse.Namespace) -> int:
     else:
         print(result.erc.summary())
         print(result.drc.summary())
+        print(result.fab.summary())
+        for warning in result.fab.warnings:
+            print(f"  warning: {warning}")
         for exported in result.files:
             print(f"{exported.path}  ({exported.description})")
     return 0
