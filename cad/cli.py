@@ -1,4 +1,4 @@
-"""``hormodular cad build|servos|render|bench``: printable module parts on the command line."""
+"""``hormodular cad build|servos|render|bench|print``: printable module parts on the command line."""
 
 from __future__ import annotations
 
@@ -45,6 +45,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--repeats", type=int, default=3, help="timed builds (best is reported)")
     bench.add_argument("--json", action="store_true", help="JSON on stdout")
     bench.set_defaults(func=run_bench)
+
+    plan = commands.add_parser(
+        "print", help="lay a robot's parts on build plates and slice them with PrusaSlicer"
+    )
+    plan.add_argument("robot", help="bundled robot name or robot file")
+    _add_hardware_options(plan)
+    plan.add_argument(
+        "--profile", type=Path, default=None, help="PrusaSlicer .ini profile (default: bundled)"
+    )
+    plan.add_argument("--out", type=Path, required=True, help="output folder")
+    plan.add_argument("--json", action="store_true", help="print print.json on stdout")
+    plan.set_defaults(func=run_print)
 
 
 def _add_hardware_options(parser: argparse.ArgumentParser) -> None:
@@ -162,3 +174,48 @@ def run_bench(args: argparse.Namespace) -> int:
             f"(best of {result['repeats']})"
         )
     return 0
+
+
+def run_print(args: argparse.Namespace) -> int:
+    """Write a robot's print plan: plates as 3MF, their G-code and pictures, print.json."""
+    from hormodular.cad.printplan import print_plan
+    from hormodular.progress import progress
+
+    servo, pcb = hardware_from_args(args)
+    with progress(total=None, description="cad print") as bar:
+        document = print_plan(
+            args.robot,
+            servo,
+            pcb,
+            args.out,
+            profile_path=args.profile,
+            on_step=lambda record: bar.update(**record),
+        )
+    if args.json:
+        print(json.dumps(document))
+        return 0
+    for plate in document["plates"]:
+        print(
+            f"{args.out / plate['gcode']}: {len(plate['parts'])} parts, "
+            f"{plate['filament_g']:.1f} g, {plate['filament_m']:.2f} m, "
+            f"{_hours(plate['print_time_s'])}{', supports' if plate['supports'] else ''}"
+        )
+    for part in document["parts"]:
+        note = f" (supports: {part['supports']['reason']})" if part["supports"] else ""
+        print(
+            f"{part['name']} x {part['count']}: {part['filament_g']:.1f} g, "
+            f"{_hours(part['print_time_s'])} each (CAD estimate {part['cad_mass_g']:.1f} g){note}"
+        )
+    total = document["total"]
+    print(
+        f"{document['robot']} with {document['servo']}: {total['plates']} plates, "
+        f"{total['filament_g']:.1f} g, {total['filament_m']:.1f} m, "
+        f"{_hours(total['print_time_s'])} ({document['slicer']['name']} "
+        f"{document['slicer']['version']})"
+    )
+    return 0
+
+
+def _hours(seconds: float) -> str:
+    minutes = round(seconds / 60)
+    return f"{minutes // 60} h {minutes % 60:02d} min"

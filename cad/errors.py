@@ -19,3 +19,11 @@ class PcbSpecError(CadError):
 
 class PrintabilityError(CadError):
     """A generated part fails a printability check (``field`` names the part and check)."""
+
+
+class SlicerError(CadError):
+    """PrusaSlicer is missing, or rejected a plate (the message is the slicer's)."""
+
+
+class PrintProfileError(CadError):
+    """A slicer profile has an unknown key or a bad value, or its bed cannot hold a part."""

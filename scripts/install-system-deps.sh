@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Install the Debian packages hormodular needs (KiCad 9, the AVR toolchain, simavr,
-# PostgreSQL, Chromium). Idempotent: packages already present are skipped.
+# PostgreSQL, Chromium, PrusaSlicer). Idempotent: packages already present are skipped.
 set -euo pipefail
 
 need=()
 have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 
-base_packages=(gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev
+base_packages=(gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev prusa-slicer
   postgresql chromium chromium-driver pkg-config g++ make xvfb fonts-dejavu-core)
 kicad_packages=(kicad kicad-symbols kicad-footprints)
 

@@ -1,0 +1,186 @@
+"""Build plates: lay printed parts out on the bed, write each plate as 3MF, draw it.
+
+Parts keep the print orientation the CAD chose (base down, :func:`print_pose`); on
+the bed they may turn by 90° about z. Packing is first-fit decreasing on shelves
+(rows): parts sorted by depth, each put in the first row with room, else a new row,
+else a new plate. Parts are ``spacing`` apart and ``margin`` from the bed's edges
+(room for the skirt).
+"""
+
+from __future__ import annotations
+
+import io
+import re
+import uuid
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from hormodular.cad.errors import PrintProfileError
+from hormodular.cad.render import render_meshes
+
+_UUID = re.compile(rb'p:UUID="[0-9a-f-]{36}"')
+_NAMESPACE = uuid.UUID("6f1b8a70-6d6f-4f6c-9a0e-686f726d6f64")
+PART_COLOURS = ("#f07818", "#6a6a6a", "#2f5fa8", "#3a9a5b")
+
+
+@dataclass(frozen=True)
+class Placement:
+    """One copy of a part on a plate: its lower-left corner (mm) and a 90° turn."""
+
+    part: str
+    copy: int
+    x_mm: float
+    y_mm: float
+    turned: bool
+
+
+@dataclass(frozen=True)
+class Plate:
+    """The placements of one build plate."""
+
+    index: int
+    placements: tuple[Placement, ...]
+
+    @property
+    def part_names(self) -> list[str]:
+        """One name per placed copy, in placement order."""
+        return [p.part for p in self.placements]
+
+
+def pack(
+    footprints: dict[str, tuple[float, float]],
+    counts: dict[str, int],
+    *,
+    bed_mm: tuple[float, float],
+    spacing_mm: float,
+    margin_mm: float = 0.0,
+) -> list[Plate]:
+    """Lay ``counts[name]`` copies of each part (``footprints[name]`` = x, y size in mm)
+    on as few plates as first-fit-decreasing shelves manage.
+
+    Raises:
+        PrintProfileError: a part does not fit the bed in either turn (names the part,
+            its size and the bed).
+    """
+    usable = (bed_mm[0] - 2 * margin_mm, bed_mm[1] - 2 * margin_mm)
+    sizes: dict[str, tuple[float, float, bool]] = {}
+    for name, (sx, sy) in footprints.items():
+        options = [(sx, sy, False), (sy, sx, True)]
+        fitting = [o for o in options if o[0] <= usable[0] + 1e-9 and o[1] <= usable[1] + 1e-9]
+        if not fitting:
+            raise PrintProfileError(
+                f"part {name} ({sx:.1f} x {sy:.1f} mm on the bed) does not fit the "
+                f"{bed_mm[0]:g} x {bed_mm[1]:g} mm bed"
+                + (f" ({usable[0]:g} x {usable[1]:g} mm inside the skirt)" if margin_mm else ""),
+                field="bed_shape",
+            )
+        # Shallow rows pack tighter: prefer the turn with the smaller depth.
+        sizes[name] = min(fitting, key=lambda o: (o[1], o[2]))
+    order = sorted(
+        (name for name in counts for _ in range(counts[name])),
+        key=lambda n: (-sizes[n][1], -sizes[n][0], n),
+    )
+    plates: list[list[list]] = []  # plate -> rows [y, depth, x_next, placements]
+    copies: dict[str, int] = {}
+    for name in order:
+        width, depth, turned = sizes[name]
+        copies[name] = copies.get(name, 0) + 1
+        placed = False
+        for rows in plates:
+            for row in rows:
+                if row[2] + width <= usable[0] + 1e-9 and depth <= row[1] + 1e-9:
+                    row[3].append(Placement(name, copies[name], row[2], row[0], turned))
+                    row[2] += width + spacing_mm
+                    placed = True
+                    break
+            if not placed:
+                top = rows[-1][0] + rows[-1][1] + spacing_mm
+                if top + depth <= usable[1] + 1e-9:
+                    rows.append([top, depth, width + spacing_mm, [Placement(name, copies[name], 0.0, top, turned)]])
+                    placed = True
+            if placed:
+                break
+        if not placed:
+            plates.append([[0.0, depth, width + spacing_mm, [Placement(name, copies[name], 0.0, 0.0, turned)]]])
+    result = []
+    for index, rows in enumerate(plates, start=1):
+        placements = [p for row in rows for p in row[3]]
+        # Centre the occupied area on the bed.
+        high_x = max(p.x_mm + sizes[p.part][0] for p in placements)
+        high_y = max(p.y_mm + sizes[p.part][1] for p in placements)
+        shift = ((bed_mm[0] - high_x) / 2, (bed_mm[1] - high_y) / 2)
+        result.append(
+            Plate(
+                index,
+                tuple(
+                    Placement(p.part, p.copy, p.x_mm + shift[0], p.y_mm + shift[1], p.turned)
+                    for p in placements
+                ),
+            )
+        )
+    return result
+
+
+def placed_mesh(mesh: trimesh.Trimesh, placement: Placement) -> trimesh.Trimesh:
+    """``mesh`` (print pose, any xy) moved to its placement on the bed."""
+    moved = mesh.copy()
+    if placement.turned:
+        moved.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 0, 1]))
+    low = moved.bounds[0]
+    moved.apply_translation([placement.x_mm - low[0], placement.y_mm - low[1], -low[2]])
+    return moved
+
+
+def plate_3mf(meshes: dict[str, trimesh.Trimesh], plate: Plate) -> bytes:
+    """The plate as a 3MF file: one object per placed copy, named ``<part>-<copy>``.
+
+    trimesh writes the 3MF core model; its random UUIDs are replaced by name-based
+    ones so the same plate always gives the same bytes.
+    """
+    scene = trimesh.Scene()
+    for placement in plate.placements:
+        name = f"{placement.part}-{placement.copy}"
+        scene.add_geometry(placed_mesh(meshes[placement.part], placement), geom_name=name, node_name=name)
+    data = trimesh.exchange.threemf.export_3MF(scene)
+    counter = iter(range(1_000_000))
+    out = io.BytesIO()
+    with zipfile.ZipFile(io.BytesIO(data)) as source, zipfile.ZipFile(
+        out, "w", zipfile.ZIP_DEFLATED
+    ) as target:
+        for info in source.infolist():
+            body = source.read(info.filename)
+            if info.filename.endswith(".model"):
+                body = _UUID.sub(
+                    lambda _m: f'p:UUID="{uuid.uuid5(_NAMESPACE, str(next(counter)))}"'.encode(),
+                    body,
+                )
+            entry = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
+            entry.compress_type = zipfile.ZIP_DEFLATED
+            target.writestr(entry, body)
+    return out.getvalue()
+
+
+def render_plate(
+    meshes: dict[str, trimesh.Trimesh],
+    plate: Plate,
+    bed_mm: tuple[float, float],
+    path: Path,
+    *,
+    title: str,
+) -> Path:
+    """A PNG of the plate: the parts on a grey bed slab, seen from the front-left."""
+    names = sorted({p.part for p in plate.placements})
+    colour = {name: PART_COLOURS[i % len(PART_COLOURS)] for i, name in enumerate(names)}
+    bed = trimesh.creation.box(
+        extents=(bed_mm[0], bed_mm[1], 1.0),
+        transform=trimesh.transformations.translation_matrix((bed_mm[0] / 2, bed_mm[1] / 2, -0.5)),
+    )
+    drawn = [(bed, "#d9d9d9")]
+    drawn += [(placed_mesh(meshes[p.part], p), colour[p.part]) for p in plate.placements]
+    return render_meshes(
+        drawn, path, title=title, elevation_deg=38.0, azimuth_deg=-60.0, size_px=520, max_edge_mm=25.0
+    )
