@@ -1,4 +1,4 @@
-"""``hormodular cad build|servos|render|bench|print``: printable module parts on the command line."""
+"""``hormodular cad build|servos|render|bench|print``: printable parts on the command line."""
 
 from __future__ import annotations
 

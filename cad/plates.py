@@ -23,6 +23,7 @@ from hormodular.cad.errors import PrintProfileError
 from hormodular.cad.render import render_meshes
 
 _UUID = re.compile(rb'p:UUID="[0-9a-f-]{36}"')
+_OBJECT = re.compile(rb'<object id="(\d+)" name="([^"]+)"')
 _NAMESPACE = uuid.UUID("6f1b8a70-6d6f-4f6c-9a0e-686f726d6f64")
 PART_COLOURS = ("#f07818", "#6a6a6a", "#2f5fa8", "#3a9a5b")
 
@@ -58,6 +59,7 @@ def pack(
     bed_mm: tuple[float, float],
     spacing_mm: float,
     margin_mm: float = 0.0,
+    source: str | None = None,
 ) -> list[Plate]:
     """Lay ``counts[name]`` copies of each part (``footprints[name]`` = x, y size in mm)
     on as few plates as first-fit-decreasing shelves manage.
@@ -76,6 +78,7 @@ def pack(
                 f"part {name} ({sx:.1f} x {sy:.1f} mm on the bed) does not fit the "
                 f"{bed_mm[0]:g} x {bed_mm[1]:g} mm bed"
                 + (f" ({usable[0]:g} x {usable[1]:g} mm inside the skirt)" if margin_mm else ""),
+                source=source,
                 field="bed_shape",
             )
         # Shallow rows pack tighter: prefer the turn with the smaller depth.
@@ -100,12 +103,28 @@ def pack(
             if not placed:
                 top = rows[-1][0] + rows[-1][1] + spacing_mm
                 if top + depth <= usable[1] + 1e-9:
-                    rows.append([top, depth, width + spacing_mm, [Placement(name, copies[name], 0.0, top, turned)]])
+                    rows.append(
+                        [
+                            top,
+                            depth,
+                            width + spacing_mm,
+                            [Placement(name, copies[name], 0.0, top, turned)],
+                        ]
+                    )
                     placed = True
             if placed:
                 break
         if not placed:
-            plates.append([[0.0, depth, width + spacing_mm, [Placement(name, copies[name], 0.0, 0.0, turned)]]])
+            plates.append(
+                [
+                    [
+                        0.0,
+                        depth,
+                        width + spacing_mm,
+                        [Placement(name, copies[name], 0.0, 0.0, turned)],
+                    ]
+                ]
+            )
     result = []
     for index, rows in enumerate(plates, start=1):
         placements = [p for row in rows for p in row[3]]
@@ -135,22 +154,31 @@ def placed_mesh(mesh: trimesh.Trimesh, placement: Placement) -> trimesh.Trimesh:
     return moved
 
 
-def plate_3mf(meshes: dict[str, trimesh.Trimesh], plate: Plate) -> bytes:
+def plate_3mf(
+    meshes: dict[str, trimesh.Trimesh], plate: Plate, *, supports: frozenset[str] = frozenset()
+) -> bytes:
     """The plate as a 3MF file: one object per placed copy, named ``<part>-<copy>``.
 
     trimesh writes the 3MF core model; its random UUIDs are replaced by name-based
-    ones so the same plate always gives the same bytes.
+    ones so the same plate always gives the same bytes. PrusaSlicer's per-object
+    settings file (``Metadata/Slic3r_PE_model.config``) turns support material on for
+    the copies of the parts in ``supports`` only.
     """
     scene = trimesh.Scene()
+    faces: dict[str, int] = {}
     for placement in plate.placements:
         name = f"{placement.part}-{placement.copy}"
-        scene.add_geometry(placed_mesh(meshes[placement.part], placement), geom_name=name, node_name=name)
+        mesh = placed_mesh(meshes[placement.part], placement)
+        faces[name] = len(mesh.faces)
+        scene.add_geometry(mesh, geom_name=name, node_name=name)
     data = trimesh.exchange.threemf.export_3MF(scene)
     counter = iter(range(1_000_000))
     out = io.BytesIO()
-    with zipfile.ZipFile(io.BytesIO(data)) as source, zipfile.ZipFile(
-        out, "w", zipfile.ZIP_DEFLATED
-    ) as target:
+    with (
+        zipfile.ZipFile(io.BytesIO(data)) as source,
+        zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as target,
+    ):
+        ids: dict[str, str] = {}
         for info in source.infolist():
             body = source.read(info.filename)
             if info.filename.endswith(".model"):
@@ -158,10 +186,37 @@ def plate_3mf(meshes: dict[str, trimesh.Trimesh], plate: Plate) -> bytes:
                     lambda _m: f'p:UUID="{uuid.uuid5(_NAMESPACE, str(next(counter)))}"'.encode(),
                     body,
                 )
-            entry = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
-            entry.compress_type = zipfile.ZIP_DEFLATED
-            target.writestr(entry, body)
+                ids |= {n.decode(): i.decode() for i, n in _OBJECT.findall(body)}
+            _write_entry(target, info.filename, body)
+        config = _prusa_config(ids, faces, plate, supports)
+        _write_entry(target, "Metadata/Slic3r_PE_model.config", config.encode())
     return out.getvalue()
+
+
+def _write_entry(archive: zipfile.ZipFile, name: str, body: bytes) -> None:
+    entry = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+    entry.compress_type = zipfile.ZIP_DEFLATED
+    archive.writestr(entry, body)
+
+
+def _prusa_config(
+    ids: dict[str, str], faces: dict[str, int], plate: Plate, supports: frozenset[str]
+) -> str:
+    """PrusaSlicer's per-object metadata: name, one volume, support material on/off."""
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<config>"]
+    for placement in plate.placements:
+        name = f"{placement.part}-{placement.copy}"
+        lines += [
+            f' <object id="{ids[name]}" instances_count="1">',
+            f'  <metadata type="object" key="name" value="{name}"/>',
+            '  <metadata type="object" key="support_material" '
+            f'value="{1 if placement.part in supports else 0}"/>',
+            f'  <volume firstid="0" lastid="{faces[name] - 1}">',
+            f'   <metadata type="volume" key="name" value="{name}"/>',
+            "  </volume>",
+            " </object>",
+        ]
+    return "\n".join([*lines, "</config>", ""])
 
 
 def render_plate(
@@ -182,5 +237,11 @@ def render_plate(
     drawn = [(bed, "#d9d9d9")]
     drawn += [(placed_mesh(meshes[p.part], p), colour[p.part]) for p in plate.placements]
     return render_meshes(
-        drawn, path, title=title, elevation_deg=38.0, azimuth_deg=-60.0, size_px=520, max_edge_mm=25.0
+        drawn,
+        path,
+        title=title,
+        elevation_deg=38.0,
+        azimuth_deg=-60.0,
+        size_px=520,
+        max_edge_mm=25.0,
     )

@@ -44,8 +44,8 @@ from hormodular.cad.plates import Placement, Plate, pack, plate_3mf, render_plat
 from hormodular.cad.servo import Servo
 from hormodular.cad.slicer import (
     Profile,
-    SliceResult,
     Slicer,
+    SliceResult,
     find_slicer,
     load_profile,
     model_info,
@@ -121,8 +121,12 @@ def slice_part(
     if not report.needs_support:
         return PartSlice(name, plain)
     log.warning("%s needs support material: %s", name, report.reason)
+    with_supports = write_bytes_atomic(
+        folder / f"{name}-supports.3mf",
+        plate_3mf({name: mesh}, Plate(0, (placement,)), supports=frozenset({name})),
+    )
     supported = slice_model(
-        slicer, profile, model, folder / f"{name}-supports.gcode", supports=True, name=name
+        slicer, profile, with_supports, folder / f"{name}-supports.gcode", name=name
     )
     return PartSlice(name, supported, supports=report.reason, unsupported=plain)
 
@@ -183,9 +187,14 @@ def print_plan(
                 field="max_print_height",
             )
     footprints = {n: (float(m.extents[0]), float(m.extents[1])) for n, (m, _) in meshes.items()}
-    # Fail on a bed too small before any slicing.
-    pack(footprints, {n: 1 for n in counts}, bed_mm=profile.bed_mm, spacing_mm=0.0,
-         margin_mm=profile.skirt_margin_mm)
+    plates = pack(
+        footprints,
+        counts,
+        bed_mm=profile.bed_mm,
+        spacing_mm=profile.spacing_mm,
+        margin_mm=profile.skirt_margin_mm,
+        source=str(profile.path),
+    )
 
     target = Path(out)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -198,45 +207,21 @@ def print_plan(
         for name in counts:
             slices[name] = slice_part(slicer, profile, name, meshes[name][0], scratch)
             step({"part": name, "filament_g": slices[name].result.filament_g})
-        plates = _layout(counts, footprints, slices, profile)
         plate_records = []
         for plate in plates:
             record = _write_plate(slicer, profile, plate, meshes, slices, work, model.name)
             plate_records.append(record)
             step({"plate": plate.index, "of": len(plates), "filament_g": record["filament_g"]})
         shutil.rmtree(scratch)
-        document = _document(model.name, servo, pcb, slicer, profile, counts, meshes, slices,
-                             plate_records)
+        document = _document(
+            model.name, servo, pcb, slicer, profile, counts, meshes, slices, plate_records
+        )
         write_json_atomic(work / "print.json", document)
         _replace_folder(work, target)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
     return document
-
-
-def _layout(
-    counts: dict[str, int],
-    footprints: dict[str, tuple[float, float]],
-    slices: dict[str, PartSlice],
-    profile: Profile,
-) -> list[Plate]:
-    """Plates of parts printed without support first, then those that need it (a
-    plate is sliced with or without support as a whole)."""
-    plates: list[Plate] = []
-    for needs in (False, True):
-        group = {n: c for n, c in counts.items() if (slices[n].supports is not None) == needs}
-        if not group:
-            continue
-        for plate in pack(
-            {n: footprints[n] for n in group},
-            group,
-            bed_mm=profile.bed_mm,
-            spacing_mm=profile.spacing_mm,
-            margin_mm=profile.skirt_margin_mm,
-        ):
-            plates.append(Plate(len(plates) + 1, plate.placements))
-    return plates
 
 
 def _write_plate(
@@ -250,12 +235,11 @@ def _write_plate(
 ) -> dict[str, Any]:
     stem = f"plate-{plate.index}"
     plain = {name: mesh for name, (mesh, _) in meshes.items()}
-    model = write_bytes_atomic(work / f"{stem}.3mf", plate_3mf(plain, plate))
+    supported = frozenset(n for n, piece in slices.items() if piece.supports is not None)
+    model = write_bytes_atomic(work / f"{stem}.3mf", plate_3mf(plain, plate, supports=supported))
     require_manifold(slicer, model, model.name)
-    supports = any(slices[p.part].supports for p in plate.placements)
-    result = slice_model(
-        slicer, profile, model, work / f"{stem}.gcode", supports=supports, name=model.name
-    )
+    result = slice_model(slicer, profile, model, work / f"{stem}.gcode", name=model.name)
+    supports = sorted({p.part for p in plate.placements} & supported)
     render_plate(
         plain,
         plate,
@@ -291,10 +275,16 @@ def _document(
     for name, count in counts.items():
         piece = slices[name]
         cad_mass = meshes[name][1]
-        if abs(piece.result.filament_g - cad_mass) > MASS_AGREEMENT * cad_mass and not piece.supports:
+        if (
+            abs(piece.result.filament_g - cad_mass) > MASS_AGREEMENT * cad_mass
+            and not piece.supports
+        ):
             log.warning(
                 "%s: the slicer weighs %.1f g, the CAD estimate %.1f g (more than %d %% apart)",
-                name, piece.result.filament_g, cad_mass, round(MASS_AGREEMENT * 100),
+                name,
+                piece.result.filament_g,
+                cad_mass,
+                round(MASS_AGREEMENT * 100),
             )
         supports = None
         if piece.supports is not None and piece.unsupported is not None:

@@ -137,7 +137,9 @@ def load_profile(slicer: Slicer, path: Path | None = None) -> Profile:
     try:
         data = path.read_bytes()
     except OSError as error:
-        raise PrintProfileError(f"cannot read the profile: {error.strerror}", source=str(path))
+        raise PrintProfileError(
+            f"cannot read the profile: {error.strerror}", source=str(path)
+        ) from None
     text = data.decode("utf-8", errors="replace")
     settings = _parse_ini(text, source=str(path))
     known = config_keys(slicer.command)
@@ -217,13 +219,13 @@ def slice_model(
     model: Path,
     gcode: Path,
     *,
-    supports: bool = False,
     name: str | None = None,
 ) -> SliceResult:
     """Slice ``model`` (3MF/STL, parts where they are) into ``gcode``; read its summary.
 
+    Support material is as the profile and the 3MF's per-object settings say.
+
     Args:
-        supports: turn on PrusaSlicer's automatic support material.
         name: what to call the model in error messages (default: its file name).
 
     Raises:
@@ -233,8 +235,6 @@ def slice_model(
     if "bed_shape" not in profile.settings:
         width, depth = profile.bed_mm
         command += ["--bed-shape", f"0x0,{width:g}x0,{width:g}x{depth:g},0x{depth:g}"]
-    if supports:
-        command += ["--support-material", "--support-material-auto"]
     command += ["--dont-arrange", "--export-gcode", "--output", str(gcode), str(model)]
     label = name or model.name
     result = _run(command, what=f"slicing {label}", check=False)
@@ -319,9 +319,7 @@ def model_info(slicer: Slicer, model: Path) -> list[dict[str, str]]:
     return objects
 
 
-def _run(
-    command: list[str], *, what: str, check: bool = True
-) -> subprocess.CompletedProcess[str]:
+def _run(command: list[str], *, what: str, check: bool = True) -> subprocess.CompletedProcess[str]:
     try:
         result = subprocess.run(
             command, capture_output=True, text=True, timeout=SLICE_TIMEOUT_S, check=False
