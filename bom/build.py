@@ -2,8 +2,10 @@
 
 Writes ``out/bom/<robot>/<servo>.{json,md,csv,html}`` (catalog pricing),
 ``out/bom/<robot>/thesis.{json,md}`` (appendix A pricing) and ``out/bom/summary.json``.
-Printed-part masses come from ``out/cad/<servo>/parts.json`` when the CAD stage wrote
-it, otherwise the CAD is built once per servo.
+Printed-part masses are PrusaSlicer's grams from the print stage's plan
+``out/print/MultiDof-7-tripod/<servo>/print.json`` when it is there (the same halves
+for every robot), else the CAD estimate from ``out/cad/<servo>/parts.json`` (the CAD
+is built once per servo when that is missing too).
 """
 
 from __future__ import annotations
@@ -12,17 +14,26 @@ import logging
 from pathlib import Path
 
 from hormodular.bom.catalog import Catalog, load_catalog
-from hormodular.bom.compose import THESIS_SERVO
+from hormodular.bom.compose import THESIS_SERVO, CadFacts
 from hormodular.bom.errors import BomError
 from hormodular.bom.money import format_money
 from hormodular.bom.render import FORMATS, render
 from hormodular.bom.report import BomReport, build_report
-from hormodular.bom.sources import builtin_servos, bundled_robots, cad_facts, robot_facts
+from hormodular.bom.sources import (
+    builtin_servos,
+    bundled_robots,
+    cad_facts,
+    plan_facts,
+    robot_facts,
+)
 from hormodular.build import Artifact
 from hormodular.fileio import write_json_atomic, write_text_atomic
 from hormodular.progress import progress
 
 log = logging.getLogger("hormodular.bom")
+
+#: The robot whose print plan ``hormodular build``'s print stage writes.
+PLAN_ROBOT = "MultiDof-7-tripod"
 
 
 def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
@@ -30,7 +41,7 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     catalog = load_catalog()
     robots = bundled_robots()
     servos = [s for s in _cad_servos() if _priced(catalog, s)]
-    cads = {s: cad_facts(s, parts_json=out / "cad" / s / "parts.json") for s in servos}
+    cads = {s: _facts(out, s) for s in servos}
     folder = out / "bom"
     artifacts: list[Artifact] = []
     summary: list[dict[str, object]] = []
@@ -57,6 +68,16 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     write_json_atomic(path, {"currency": catalog.currency, "reports": summary})
     artifacts.append(Artifact(path, "total cost of every robot, servo and pricing"))
     return artifacts
+
+
+def _facts(out: Path, servo: str) -> CadFacts:
+    """The CAD facts of ``servo``, weighed by the build's print plan when there is one."""
+    cad = cad_facts(servo, parts_json=out / "cad" / servo / "parts.json")
+    plan = out / "print" / PLAN_ROBOT / servo / "print.json"
+    if plan.is_file():
+        return plan_facts(cad, plan)
+    log.info("no print plan at %s: printed halves weighed by the CAD estimate", plan)
+    return cad
 
 
 def _cad_servos() -> list[str]:

@@ -39,6 +39,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="CAD parts.json of the servo (default: build the CAD parts)",
     )
+    masses = report.add_mutually_exclusive_group()
+    masses.add_argument(
+        "--print-plan",
+        type=Path,
+        default=None,
+        help="weigh the printed halves with PrusaSlicer's grams from this print.json "
+        "(hormodular cad print) or its folder",
+    )
+    masses.add_argument(
+        "--slice",
+        action="store_true",
+        help="slice the printed halves with PrusaSlicer now (CAD estimate without it)",
+    )
     report.set_defaults(func=run_report)
 
     catalog = commands.add_parser("catalog", help="list the catalog's items and prices")
@@ -66,6 +79,8 @@ def run_report(args: argparse.Namespace) -> int:
         # Only the build stage may fall back to building the CAD; a file the user names
         # must exist, or the report would silently weigh other parts.
         raise BomError("no such file", source=str(args.parts_json), field="--parts-json")
+    if args.print_plan is not None and not args.print_plan.exists():
+        raise BomError("no such file or folder", source=str(args.print_plan), field="--print-plan")
     catalog = load_catalog(args.catalog)
     report = bom_report(
         args.robot,
@@ -74,6 +89,8 @@ def run_report(args: argparse.Namespace) -> int:
         pricing=args.pricing,
         catalog=catalog,
         parts_json=args.parts_json,
+        print_plan=args.print_plan,
+        slice_parts=args.slice,
     )
     text = render(report, args.format)
     if args.chart is not None:

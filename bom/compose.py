@@ -55,10 +55,11 @@ class RobotFacts:
 
 @dataclass(frozen=True)
 class PrintedPart:
-    """One printed half from ``parts.json``: its name and mass in grams."""
+    """One printed half: its name, mass in grams and (from a slicer) print time."""
 
     name: str
     mass_g: Decimal
+    print_time_s: Decimal | None = None
 
 
 @dataclass(frozen=True)
@@ -72,10 +73,19 @@ class CadFacts:
     source: str
     density_g_cm3: Decimal | None = None
     solid_fraction: Decimal | None = None
+    #: ``"cad"`` (volume x density x solid fraction) or ``"slicer"`` (PrusaSlicer's grams).
+    mass_source: str = "cad"
+
+    @property
+    def mass_label(self) -> str:
+        """``CAD mass`` or ``slicer mass``: what the printed halves' grams are."""
+        return "slicer mass" if self.mass_source == "slicer" else "CAD mass"
 
     @property
     def material_note(self) -> str:
-        """How the CAD weighed the parts, in words."""
+        """How the parts were weighed, in words."""
+        if self.mass_source == "slicer":
+            return "PrusaSlicer's filament grams"
         if self.density_g_cm3 is None:
             return "CAD mass as parts.json states it"
         fraction = "" if self.solid_fraction is None else f", solid fraction {self.solid_fraction}"
@@ -137,7 +147,7 @@ def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing
 
 
 def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts) -> Part:
-    """A printed half priced from its CAD mass at the catalog's filament price."""
+    """A printed half priced from its mass (CAD or slicer) at the catalog's filament price."""
     filament = catalog.filament
     mass = cad.priced_mass_g(half, filament.density_g_cm3)
     shown = mass.quantize(Decimal("0.1"))
@@ -146,7 +156,7 @@ def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts)
         name=f"{label} ({half.name}, {shown} g {filament.material})",
         quantity=Decimal(1),
         basis=(
-            f"CAD mass {mass.quantize(Decimal('0.001'))} g x {filament.material} "
+            f"{cad.mass_label} {mass.quantize(Decimal('0.001'))} g x {filament.material} "
             f"{format_money(filament.price_per_kg)} {filament.currency}/kg"
         ),
         unit_price=filament.price_of_mass(mass),
@@ -184,7 +194,7 @@ def module_assembly(
             if cad.screw_count
         )
         note = (
-            f"printed halves from the CAD mass ({cad.source}); "
+            f"printed halves from the {cad.mass_label} ({cad.source}); "
             f"{cad.screw_count} M3 screws (CAD screw_count)"
         )
     servo_part = item_part(servo_item, Decimal(1), catalog=catalog, pricing=pricing)

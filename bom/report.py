@@ -35,6 +35,8 @@ class BomReport:
     link_count: int
     priced: PricedBom
     notes: tuple[str, ...]
+    #: Where the printed halves' grams came from (None for thesis pricing).
+    printed_parts: dict[str, Any] | None = None
 
     @property
     def total(self) -> Decimal:
@@ -77,6 +79,7 @@ class BomReport:
                 for line in self.priced.lines
             ],
             "notes": list(self.notes),
+            "printed_parts": self.printed_parts,
         }
 
 
@@ -119,6 +122,7 @@ def build_report(
         link_count=robot.link_count,
         priced=price_tree(tree, catalog),
         notes=notes,
+        printed_parts=_printed_parts(robot, cad),
     )
 
 
@@ -130,16 +134,21 @@ def bom_report(
     pricing: str = "catalog",
     catalog: Catalog | None = None,
     parts_json: Path | None = None,
+    print_plan: Path | None = None,
+    slice_parts: bool = False,
 ) -> BomReport:
     """Price ``quantity`` of robot ``robot`` (bundled name or file) with ``servo``.
 
     Catalog pricing weighs the printed halves from ``parts_json`` (built with
-    ``hormodular.cad`` when it is None or missing).
+    ``hormodular.cad`` when it is None or missing), or with PrusaSlicer's grams from
+    the print plan ``print_plan`` (a print.json or its folder), or, with
+    ``slice_parts``, from slicing the halves now (the CAD estimate stays when
+    PrusaSlicer is not installed; the notes say which).
 
     Raises:
         HormodularError: unknown robot or servo, missing price (the message names it).
     """
-    from hormodular.bom.sources import cad_facts, robot_facts
+    from hormodular.bom.sources import cad_facts, plan_facts, robot_facts, sliced_facts
 
     catalog = catalog if catalog is not None else load_catalog()
     catalog.servo_item(servo)  # an unpriced servo fails before any robot or CAD is read
@@ -147,6 +156,10 @@ def bom_report(
     cad = None
     if pricing == "catalog":
         cad = cad_facts(servo, parts_json=parts_json)
+        if print_plan is not None:
+            cad = plan_facts(cad, print_plan)
+        elif slice_parts:
+            cad = sliced_facts(cad)
     return build_report(
         facts, servo=servo, quantity=quantity, pricing=pricing, catalog=catalog, cad=cad
     )
@@ -174,13 +187,21 @@ def _notes(
     else:
         assert cad is not None
         notes.append(
-            "pricing catalog: printed halves from the CAD mass, not the thesis' flat 1.50 EUR "
-            f"per half: {cad.upper.name} {cad.upper.mass_g:f} g + {cad.lower.name} "
+            f"pricing catalog: printed halves from the {cad.mass_label}, not the thesis' flat "
+            f"1.50 EUR per half: {cad.upper.name} {cad.upper.mass_g:f} g + {cad.lower.name} "
             f"{cad.lower.mass_g:f} g ({cad.material_note}; {cad.source}) x "
             f"{format_money(filament.price_per_kg)} {filament.currency}/kg "
             f"{filament.material}{' (estimate)' if filament.estimate else ''}; "
             "filament only, no machine time"
         )
+        notes.append(_mass_source_note(cad))
+        hours = print_hours(robot, cad)
+        if hours is not None:
+            notes.append(
+                f"print time (PrusaSlicer estimate): {cad.lower.name} "
+                f"{_h(cad.lower.print_time_s)} + {cad.upper.name} {_h(cad.upper.print_time_s)} "
+                f"per module, {hours:.1f} h for {robot.module_count} modules"
+            )
         notes.append(
             f"module fasteners: {cad.screw_count} M3 screws with nut and washer (CAD screw count);"
             " link fasteners: 4 M3x16 screws and nuts per link"
@@ -189,3 +210,38 @@ def _notes(
     notes.append(f"control board parts: {board.source}")
     notes.append("lines marked (estimate) are estimates, not quotes")
     return tuple(notes)
+
+
+def _printed_parts(robot: RobotFacts, cad: CadFacts | None) -> dict[str, Any] | None:
+    if cad is None:
+        return None
+    hours = print_hours(robot, cad)
+    return {
+        "mass_source": cad.mass_source,
+        "source": cad.source,
+        "lower_g": float(cad.lower.mass_g),
+        "upper_g": float(cad.upper.mass_g),
+        "print_time_s": None if hours is None else float(hours * 3600),
+    }
+
+
+def _mass_source_note(cad: CadFacts) -> str:
+    if cad.mass_source == "slicer":
+        return f"printed-part masses: slicer ({cad.source})"
+    return (
+        "printed-part masses: CAD estimate (volume x 1.24 g/cm3 x 0.75 solid); give a print "
+        "plan (--print-plan, or --slice with PrusaSlicer installed) for the slicer's grams"
+    )
+
+
+def print_hours(robot: RobotFacts, cad: CadFacts | None) -> Decimal | None:
+    """Printing hours of all printed halves of one robot, when a slicer timed them."""
+    if cad is None or cad.lower.print_time_s is None or cad.upper.print_time_s is None:
+        return None
+    seconds = (cad.lower.print_time_s + cad.upper.print_time_s) * robot.module_count
+    return seconds / Decimal(3600)
+
+
+def _h(seconds: Decimal | None) -> str:
+    minutes = round((seconds or Decimal(0)) / 60)
+    return f"{minutes // 60} h {minutes % 60:02d} min"

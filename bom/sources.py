@@ -107,6 +107,80 @@ def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) ->
     )
 
 
+def plan_facts(cad: CadFacts, plan: Path) -> CadFacts:
+    """``cad`` with the printed halves weighed and timed by PrusaSlicer, from a print
+    plan (``hormodular cad print``'s print.json, or the folder holding it).
+
+    The lower half is the plan's ``lower``; the upper the heaviest ``upper-*`` in it.
+
+    Raises:
+        BomError: unreadable file, another servo, or no lower/upper part in it.
+    """
+    path = plan / "print.json" if plan.is_dir() else plan
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as error:
+        raise BomError(f"cannot read the print plan: {error}", source=str(path)) from None
+    if not isinstance(data, Mapping):
+        raise BomError("a print plan is a JSON object", source=str(path))
+    if data.get("servo") != cad.servo:
+        raise BomError(
+            f"the print plan is for servo {data.get('servo')!r}, not {cad.servo!r}",
+            source=str(path),
+            field="servo",
+        )
+    slicer = data.get("slicer") if isinstance(data.get("slicer"), Mapping) else {}
+    label = f"{slicer.get('name', 'slicer')} {slicer.get('version', '')} print plan {path}"
+    return plan_parts_facts(cad, data.get("parts"), source=label.replace("  ", " "))
+
+
+def plan_parts_facts(cad: CadFacts, parts: Any, *, source: str) -> CadFacts:
+    """``cad`` with lower/upper replaced by the ``parts`` records of a print plan."""
+    if not isinstance(parts, list):
+        raise BomError("the print plan has no parts list", source=source, field="parts")
+    halves: dict[str, PrintedPart] = {}
+    for i, part in enumerate(parts):
+        try:
+            name = str(part["name"])
+            halves[name] = PrintedPart(
+                name=name,
+                mass_g=decimal_from_float(part["filament_g"]),
+                print_time_s=decimal_from_float(part["print_time_s"]),
+            )
+        except (KeyError, TypeError, ValueError):
+            raise BomError(
+                "part needs name, filament_g and print_time_s", source=source, field=f"parts[{i}]"
+            ) from None
+    uppers = [p for n, p in halves.items() if n.startswith("upper")]
+    if "lower" not in halves or not uppers:
+        raise BomError("the print plan needs a lower and an upper part", source=source)
+    return replace(
+        cad,
+        lower=halves["lower"],
+        upper=max(uppers, key=lambda p: (p.mass_g, p.name)),
+        source=source,
+        density_g_cm3=None,
+        solid_fraction=None,
+        mass_source="slicer",
+    )
+
+
+def sliced_facts(cad: CadFacts) -> CadFacts:
+    """``cad`` weighed by slicing the lower and default upper half with PrusaSlicer now;
+    ``cad`` unchanged (CAD estimate) when PrusaSlicer is not installed."""
+    slicer_error = _api("hormodular.cad", "SlicerError")
+    servo = _api("hormodular.cad", "load_servo")(cad.servo)
+    pcb = _api("hormodular.cad", "load_pcb")(servo.default_pcb)
+    try:
+        parts = _api("hormodular.cad.printplan", "slice_module_parts")(servo, pcb)
+    except slicer_error as error:
+        if "not found" not in error.message:
+            raise
+        log.warning("printed-part masses from the CAD estimate: %s", error.message)
+        return cad
+    return plan_parts_facts(cad, parts["parts"], source=parts["source"])
+
+
 def _screw_count(data: Mapping[str, Any], servo: str, source: str) -> int:
     module = data.get("module") if isinstance(data.get("module"), Mapping) else {}
     for value in (data.get("screw_count"), module.get("screw_count")):

@@ -131,6 +131,35 @@ def slice_part(
     return PartSlice(name, supported, supports=report.reason, unsupported=plain)
 
 
+def slice_module_parts(
+    servo: Servo, pcb: Pcb, *, profile_path: Path | None = None
+) -> dict[str, Any]:
+    """Slice one lower and one default-horn upper half alone (for the BOM).
+
+    Returns ``{"source", "parts": [{"name", "filament_g", "print_time_s"}]}``.
+
+    Raises:
+        SlicerError: PrusaSlicer missing or rejecting a part.
+    """
+    slicer = find_slicer()
+    profile = load_profile(slicer, profile_path)
+    module = REPYModule(servo, pcb)
+    names = ["lower", f"upper-{servo.horns[0].name}"]
+    parts = []
+    with tempfile.TemporaryDirectory(prefix="hormodular-slice-") as tmp:
+        for name, (mesh, _mass) in part_meshes(module, names).items():
+            piece = slice_part(slicer, profile, name, mesh, Path(tmp))
+            parts.append(
+                {
+                    "name": name,
+                    "filament_g": piece.result.filament_g,
+                    "print_time_s": piece.result.print_time_s,
+                }
+            )
+    source = f"{slicer.name} {slicer.version} slice of {servo.name}, profile {profile.path.name}"
+    return {"source": source, "parts": parts}
+
+
 def require_manifold(slicer: Slicer, model: Path, label: str) -> None:
     """Raise SlicerError unless PrusaSlicer's ``--info`` calls every object manifold."""
     objects = model_info(slicer, model)
