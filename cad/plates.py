@@ -20,12 +20,14 @@ import numpy as np
 import trimesh
 
 from hormodular.cad.errors import PrintProfileError
-from hormodular.cad.render import render_meshes
+from hormodular.fileio import write_bytes_atomic
 
 _UUID = re.compile(rb'p:UUID="[0-9a-f-]{36}"')
 _OBJECT = re.compile(rb'<object id="(\d+)" name="([^"]+)"')
 _NAMESPACE = uuid.UUID("6f1b8a70-6d6f-4f6c-9a0e-686f726d6f64")
-PART_COLOURS = ("#f07818", "#6a6a6a", "#2f5fa8", "#3a9a5b")
+#: The colours of docs/cad.md's pictures: lower half grey, upper halves orange (and more).
+LOWER_COLOUR = "#6a6a6a"
+UPPER_COLOURS = ("#f07818", "#2f5fa8", "#3a9a5b", "#b03a7a")
 
 
 @dataclass(frozen=True)
@@ -226,22 +228,54 @@ def render_plate(
     path: Path,
     *,
     title: str,
+    size_px: int = 520,
 ) -> Path:
-    """A PNG of the plate: the parts on a grey bed slab, seen from the front-left."""
-    names = sorted({p.part for p in plate.placements})
-    colour = {name: PART_COLOURS[i % len(PART_COLOURS)] for i, name in enumerate(names)}
-    bed = trimesh.creation.box(
-        extents=(bed_mm[0], bed_mm[1], 1.0),
-        transform=trimesh.transformations.translation_matrix((bed_mm[0] / 2, bed_mm[1] / 2, -0.5)),
-    )
-    drawn = [(bed, "#d9d9d9")]
-    drawn += [(placed_mesh(meshes[p.part], p), colour[p.part]) for p in plate.placements]
-    return render_meshes(
-        drawn,
-        path,
-        title=title,
-        elevation_deg=38.0,
-        azimuth_deg=-60.0,
-        size_px=520,
-        max_edge_mm=25.0,
-    )
+    """A PNG of the plate seen from above: the bed, each part shaded by its faces'
+    slope (lit from the front-left) and labelled ``<part>-<copy>``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.colors as mcolors
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+
+    uppers = sorted({p.part for p in plate.placements} - {"lower"})
+    colour = {name: UPPER_COLOURS[i % len(UPPER_COLOURS)] for i, name in enumerate(uppers)}
+    colour["lower"] = LOWER_COLOUR
+    light = np.array([-0.4, -0.5, 0.77])
+    light /= np.linalg.norm(light)
+    dpi = 100
+    figure = plt.figure(figsize=(size_px / dpi, size_px / dpi), dpi=dpi)
+    axes = figure.add_axes((0.02, 0.02, 0.96, 0.9))
+    axes.add_patch(plt.Rectangle((0, 0), *bed_mm, facecolor="#e4e4e4", edgecolor="#888888"))
+    for placement in plate.placements:
+        mesh = placed_mesh(meshes[placement.part], placement)
+        up = mesh.face_normals[:, 2] > 1e-6
+        triangles = mesh.triangles[up]
+        order = np.argsort(triangles[:, :, 2].mean(axis=1))  # higher faces drawn last
+        shade = 0.45 + 0.55 * np.clip(mesh.face_normals[up][order] @ light, 0.0, 1.0)
+        base = np.array(mcolors.to_rgb(colour[placement.part]))
+        colours = np.clip(base[None, :] * shade[:, None], 0.0, 1.0)
+        axes.add_collection(
+            PolyCollection(
+                triangles[order][:, :, :2], facecolors=colours, edgecolors=colours, linewidths=0.2
+            )
+        )
+        centre = mesh.bounds.mean(axis=0)
+        axes.text(
+            centre[0],
+            mesh.bounds[0][1] - 1.0,
+            f"{placement.part}-{placement.copy}",
+            ha="center",
+            va="top",
+            fontsize=6,
+        )
+    axes.set_xlim(-2, bed_mm[0] + 2)
+    axes.set_ylim(-6, bed_mm[1] + 2)
+    axes.set_aspect("equal")
+    axes.set_axis_off()
+    figure.suptitle(title, fontsize=9)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
+    plt.close(figure)
+    return write_bytes_atomic(path, buffer.getvalue())

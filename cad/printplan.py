@@ -246,6 +246,7 @@ def print_plan(
             model.name, servo, pcb, slicer, profile, counts, meshes, slices, plate_records
         )
         write_json_atomic(work / "print.json", document)
+        work.chmod(0o755)  # mkdtemp made it private; the plan is an ordinary folder
         _replace_folder(work, target)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
