@@ -208,7 +208,8 @@ def run_print(args: argparse.Namespace) -> int:
         )
     total = document["total"]
     print(
-        f"{document['robot']} with {document['servo']}: {total['plates']} plates, "
+        f"{document['robot']} with {document['servo']}: {total['plates']} "
+        f"plate{'s' if total['plates'] != 1 else ''}, "
         f"{total['filament_g']:.1f} g, {total['filament_m']:.1f} m, "
         f"{_hours(total['print_time_s'])} ({document['slicer']['name']} "
         f"{document['slicer']['version']})"

@@ -7,10 +7,14 @@ from hand measurements in PrusaSlicer 2.5.0 (issue #14), not from our output.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import re
+import shlex
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 import trimesh
@@ -278,16 +282,43 @@ def test_slicer_grams_agree_with_the_cad_estimate_within_20_percent(sliced_parts
     assert plain.filament_g == pytest.approx(cad_mass, rel=0.20)
 
 
+DOC = Path(__file__).resolve().parents[2] / "docs" / "print.md"
+DOC_COMMAND = "hormodular cad print Test-2 --servo towerpro-sg90 --out build/print/Test-2"
+
+
+@pytest.fixture(scope="module")
+def sg90_plan(tmp_path_factory) -> tuple[Path, str]:
+    """The doc's example run (Test-2 with the SG90) in a fresh folder: (out, stdout)."""
+    cwd = tmp_path_factory.mktemp("doc")
+    out = io.StringIO()
+    with contextlib.chdir(cwd), contextlib.redirect_stdout(out):
+        assert main(shlex.split(DOC_COMMAND)[1:]) == 0
+    return cwd / "build" / "print" / "Test-2", out.getvalue()
+
+
+def _numbers(line: str) -> list[float]:
+    return [float(v) for v in re.findall(r"\d+(?:\.\d+)?", line)]
+
+
 @needs_slicer
 @pytest.mark.slow
-def test_cad_print_writes_plates_prusaslicer_reads_and_print_json(tmp_path, capsys):
-    out = tmp_path / "plan"
-    assert (
-        main(["cad", "print", "Test-2", "--servo", "towerpro-sg90", "--json", "--out", str(out)])
-        == 0
-    )
-    document = json.loads(capsys.readouterr().out)
-    assert json.loads((out / "print.json").read_text()) == document
+def test_the_doc_example_prints_what_the_page_shows(sg90_plan):
+    _, printed = sg90_plan
+    block = re.search(r"```console\n\$ (.*?)\n(.*?)```", DOC.read_text(), flags=re.S)
+    assert block and block.group(1) == DOC_COMMAND
+    expected, got = block.group(2).splitlines(), printed.splitlines()
+    assert len(got) == len(expected)
+    for want, have in zip(expected, got, strict=True):
+        # PrusaSlicer's estimate moves by a second or two between runs (threads).
+        assert re.sub(r"[\d.]+", "#", have) == re.sub(r"[\d.]+", "#", want)
+        assert _numbers(have) == pytest.approx(_numbers(want), rel=0.01, abs=1)
+
+
+@needs_slicer
+@pytest.mark.slow
+def test_cad_print_writes_plates_prusaslicer_reads_and_print_json(sg90_plan):
+    out, _ = sg90_plan
+    document = json.loads((out / "print.json").read_text())
     assert PLAN_KEYS <= set(document) and document["slicer"]["name"] == "PrusaSlicer"
     assert document["slicer"]["version"].startswith("2.")
     assert document["robot"] == "Test-2" and document["pcb"] == "skymega-mini"
@@ -295,12 +326,8 @@ def test_cad_print_writes_plates_prusaslicer_reads_and_print_json(tmp_path, caps
     assert all(PART_KEYS <= set(p) for p in document["parts"])
     assert set(document["total"]) == TOTAL_KEYS and document["total"]["plates"] == 1
     plate = document["plates"][0]
-    assert PLATE_KEYS <= set(plate) and sorted(plate["parts"]) == [
-        "lower",
-        "lower",
-        "upper-1-arm",
-        "upper-1-arm",
-    ]
+    assert PLATE_KEYS <= set(plate)
+    assert sorted(plate["parts"]) == ["lower", "lower", "upper-1-arm", "upper-1-arm"]
     # PrusaSlicer itself reads the 3MF: four manifold objects inside the 220 mm bed.
     info = subprocess.run(
         ["prusa-slicer", "--info", str(out / plate["file"])],
@@ -309,13 +336,15 @@ def test_cad_print_writes_plates_prusaslicer_reads_and_print_json(tmp_path, caps
         check=True,
     ).stdout
     assert info.count("manifold = yes") == 4
-    for key, low, high in (("min_x", 0, 220), ("max_x", 0, 220), ("min_y", 0, 220)):
+    for key in ("min_x", "max_x", "min_y", "max_y"):
         values = [float(v) for v in re.findall(rf"^{key} = (-?[\d.]+)", info, re.M)]
-        assert len(values) == 4 and all(low <= v <= high for v in values)
+        assert len(values) == 4 and all(0 <= v <= 220 for v in values)
     # The grams and time are the G-code's own summary.
     gcode = (out / plate["gcode"]).read_text()
     grams = float(re.search(r"^; total filament used \[g\] = ([\d.]+)", gcode, re.M).group(1))
     assert plate["filament_g"] == grams == document["total"]["filament_g"]
+    # The lower half gets support (its slot-split window ceiling) on the plate too.
+    assert plate["supports"] == ["lower"] and ";TYPE:Support material" in gcode
     assert Image.open(out / "plate-1.png").size == (520, 520)
     assert sorted(p.name for p in out.iterdir()) == [
         "plate-1.3mf",
