@@ -358,3 +358,13 @@ def test_slicer_error_is_a_cad_error():
     from hormodular.cad.errors import CadError
 
     assert issubclass(SlicerError, CadError) and issubclass(PrintProfileError, CadError)
+
+
+def test_the_print_stage_runs_after_cad_and_before_the_bom(tmp_path, monkeypatch):
+    from hormodular.build import available_stages, run_stage
+
+    stages = available_stages()
+    assert stages.index("cad") < stages.index("print") < stages.index("bom")
+    monkeypatch.setenv("PATH", str(tmp_path))  # without PrusaSlicer the stage writes nothing
+    assert run_stage("print", tmp_path / "build") == []
+    assert not (tmp_path / "build").exists()
