@@ -359,13 +359,3 @@ def _replace_folder(work: Path, target: Path) -> None:
     os.replace(work, target)
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
-
-
-def plan_summary(document: dict[str, Any]) -> dict[str, float]:
-    """Hours, grams and plates of a print.json dict (for tables)."""
-    total = document["total"]
-    return {
-        "plates": total["plates"],
-        "filament_g": total["filament_g"],
-        "hours": round(total["print_time_s"] / 3600, 2),
-    }
