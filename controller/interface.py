@@ -60,6 +60,14 @@ class RobotInterface(ABC):
         """Per module ``(roll, pitch, yaw)`` degrees, the "IMU"; None when not measured."""
         return None
 
+    def base_pose(self) -> tuple[list[float], list[float]] | None:
+        """World pose of the base: ``([x, y, z] m, [qx, qy, qz, qw])``; None when not measured.
+
+        The base is the root body of the simulation model (the URDF's root link, framed at
+        its hinge point); replays pose the rest of the robot from it and the joint angles.
+        """
+        return None
+
 
 def check_joint_targets(angles_deg: Sequence[float], joint_count: int) -> list[float]:
     """Validate a joint target vector; return it clamped to [-90, 90].

@@ -77,6 +77,13 @@ def check_robot_interface(
         if orientations is not None:
             assert len(orientations) == n, "module_orientations() must give one triple per module"
             assert all(len(o) == 3 for o in orientations), "orientations are (roll, pitch, yaw)"
+        pose = robot.base_pose()
+        if pose is not None:
+            position, quaternion = pose
+            assert len(position) == 3 and len(quaternion) == 4, "base_pose() is (xyz, xyzw)"
+            assert all(math.isfinite(v) for v in (*position, *quaternion)), "non-finite base pose"
+            norm = math.sqrt(sum(q * q for q in quaternion))
+            assert abs(norm - 1.0) < 1e-6, f"base_pose() quaternion norm is {norm}, not 1"
         robot.reset()
         assert abs(robot.time()) <= time_tolerance_s, "reset() must restart time at 0"
     finally:

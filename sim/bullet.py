@@ -275,6 +275,19 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         """Measured joint angles (degrees)."""
         return [math.degrees(a) for a in self._measured_rad()]
 
+    def base_pose(self) -> tuple[list[float], list[float]]:
+        """World pose of the root link's frame (its hinge point): ``(xyz m, xyzw)``.
+
+        PyBullet reports the base's inertial frame; the link frame sits at minus the
+        URDF's inertial offset (no rotation) from it.
+        """
+        p, cid = self._p, self._client
+        position, orientation = p.getBasePositionAndOrientation(self._body, physicsClientId=cid)
+        local = p.getDynamicsInfo(self._body, -1, physicsClientId=cid)[3:5]
+        inverse = p.invertTransform(local[0], local[1])
+        frame = p.multiplyTransforms(position, orientation, inverse[0], inverse[1])
+        return [float(v) for v in frame[0]], [float(v) for v in frame[1]]
+
     # --------------------------------------------------------------- helpers
     def centre_of_mass(self) -> np.ndarray:
         """(3,) float world centre of mass (m)."""

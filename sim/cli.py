@@ -29,6 +29,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_episode_options(run)
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     run.add_argument("--trajectory", type=Path, help="write the trajectory (t,x,y,z) as CSV")
+    run.add_argument(
+        "--record",
+        type=Path,
+        help="write base pose and joint angles per frame (JSON, for sim view)",
+    )
+    run.add_argument("--record-fps", type=float, default=25.0, help="recording rate (25)")
     run.set_defaults(func=_sim_run)
 
     render = sim_sub.add_parser("render", help="headless GIF/PNG of a gait")
@@ -53,8 +59,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.set_defaults(func=_sim_bench)
 
     from hormodular.sim.reconfigure_cli import register_beyond
+    from hormodular.sim.viewer_cli import register_view
 
     register_beyond(sim_sub)
+    register_view(sim_sub, _add_episode_options)
 
 
 def _add_servo_options(parser: argparse.ArgumentParser) -> None:
@@ -163,8 +171,8 @@ def _urdf_build(args: argparse.Namespace) -> int:
     return 0
 
 
-def _sim_run(args: argparse.Namespace) -> int:
-    from hormodular.fileio import write_text_atomic
+def run_episode(args: argparse.Namespace, *, record_fps: float | None = None):
+    """``(robot, servo, episode)`` of the episode options (``sim run``, ``sim view``)."""
     from hormodular.sim.episode import evaluate_gait, evaluate_oscillators
     from hormodular.sim.gaits import wave_oscillators
 
@@ -177,6 +185,7 @@ def _sim_run(args: argparse.Namespace) -> int:
             engine=args.engine,
             servo=servo,
             settings=settings,
+            record_fps=record_fps,
         )
     else:
         episode = evaluate_gait(
@@ -188,7 +197,18 @@ def _sim_run(args: argparse.Namespace) -> int:
             servo=servo,
             controller=args.controller,
             settings=settings,
+            record_fps=record_fps,
         )
+    return robot, servo, episode
+
+
+def _sim_run(args: argparse.Namespace) -> int:
+    from hormodular.fileio import write_text_atomic
+    from hormodular.sim.recording import write_recording
+
+    robot, _, episode = run_episode(args, record_fps=args.record_fps if args.record else None)
+    if args.record:
+        write_recording(args.record, episode.recording)
     if args.trajectory:
         lines = ["t_s,x_m,y_m,z_m"] + [
             ",".join(f"{v:.6f}" for v in row) for row in episode.trajectory.tolist()

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hormodular.sim.errors import SimError
+from hormodular.sim.recording import Recording, RecordingRobot
 from hormodular.sim.settings import SimSettings
 
 log = logging.getLogger("hormodular.sim")
@@ -43,6 +44,7 @@ class Episode:
         ids: final module IDs (module index -> ID) when the hormone controller ran.
         failed: the physics blew up (NaN, robot flung away); the numbers are meaningless.
         configuration_id: configuration the controller discovered (hormone only).
+        recording: base pose and joint angles per frame, when asked for (``record_fps``).
     """
 
     distance_m: float
@@ -54,6 +56,7 @@ class Episode:
     failed: bool
     configuration_id: int | None = None
     extra: dict[str, object] = field(default_factory=dict)
+    recording: Recording | None = None
 
     @property
     def real_time_factor(self) -> float:
@@ -107,6 +110,7 @@ def evaluate_gait(
     controller: str = "open-loop",
     settings: SimSettings | None = None,
     protocol: str = "general",
+    record_fps: float | None = None,
 ) -> Episode:
     """Simulate ``robot`` walking with the gait in ``gait_table`` for ``time_s`` seconds.
 
@@ -124,6 +128,8 @@ def evaluate_gait(
         protocol: hormone controller only: ``"general"`` (default; the bundled role
             tables plus ``gait_table`` re-keyed by role for this robot) or ``"thesis"``
             (``gait_table`` looked up by the thesis' final IDs).
+        record_fps: also record the episode at this rate (``Episode.recording``), for
+            the 3-D viewer; any engine.
 
     Returns:
         The :class:`Episode`; ``failed=True`` (speed NaN) when the physics exploded.
@@ -144,8 +150,8 @@ def evaluate_gait(
 
         oscillators = oscillators_for(robot, gait_table, frequency_hz)
 
-        def drive() -> tuple[None, None]:
-            run_open_loop(sim, oscillators, time_s)
+        def drive(interface) -> tuple[None, None]:
+            run_open_loop(interface, oscillators, time_s)
             return None, None
 
     else:
@@ -153,10 +159,10 @@ def evaluate_gait(
 
         tables = hormone_tables(robot, gait_table, frequency_hz, protocol=protocol)
 
-        def drive() -> tuple[dict[int, int] | None, int | None]:
-            return _run_hormone(robot, sim, *tables, time_s, protocol)
+        def drive(interface) -> tuple[dict[int, int] | None, int | None]:
+            return _run_hormone(robot, interface, *tables, time_s, protocol)
 
-    return _episode(sim, drive)
+    return _episode(sim, drive, record_fps)
 
 
 def evaluate_oscillators(
@@ -167,6 +173,7 @@ def evaluate_oscillators(
     engine: str = "bullet",
     servo: object = "futaba3003s",
     settings: SimSettings | None = None,
+    record_fps: float | None = None,
 ) -> Episode:
     """Like :func:`evaluate_gait`, open loop, with one given oscillator per module.
 
@@ -178,11 +185,11 @@ def evaluate_oscillators(
     _check_time(time_s)
     sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings)
 
-    def drive() -> tuple[None, None]:
-        run_open_loop(sim, list(oscillators), time_s)
+    def drive(interface) -> tuple[None, None]:
+        run_open_loop(interface, list(oscillators), time_s)
         return None, None
 
-    return _episode(sim, drive)
+    return _episode(sim, drive, record_fps)
 
 
 def _check_time(time_s: float) -> None:
@@ -190,15 +197,29 @@ def _check_time(time_s: float) -> None:
         raise SimError(f"episode time must be positive, got {time_s!r}", field="time_s")
 
 
-def _episode(sim: object, drive: Callable[[], tuple[dict[int, int] | None, int | None]]):
-    """Reset ``sim``, run ``drive()`` and measure; physics failures become ``failed``."""
+def _episode(
+    sim: object,
+    drive: Callable[[object], tuple[dict[int, int] | None, int | None]],
+    record_fps: float | None = None,
+):
+    """Reset ``sim``, run ``drive(interface)`` and measure; physics failures become ``failed``.
+
+    With ``record_fps`` the interface is a :class:`RecordingRobot` around ``sim``.
+    """
+    recorder = None
+    if record_fps is not None:
+        assembly = getattr(sim, "assembly", None)
+        root = assembly.root[0] if assembly is not None else 0
+        recorder = RecordingRobot(sim, fps=record_fps, root_module=root)  # type: ignore[arg-type]
     sim.reset()  # type: ignore[attr-defined]
+    if recorder is not None:
+        recorder.begin()
     start = time.perf_counter()
     ids: dict[int, int] | None = None
     configuration_id: int | None = None
     failed = False
     try:
-        ids, configuration_id = drive()
+        ids, configuration_id = drive(sim if recorder is None else recorder)
         distance = float(sim.travelled_distance())  # type: ignore[attr-defined]
     except Exception as error:  # engine errors (pybullet.error, NaN maths) are failures
         if _is_bad_input(error):
@@ -219,6 +240,15 @@ def _episode(sim: object, drive: Callable[[], tuple[dict[int, int] | None, int |
         ids=ids,
         failed=failed,
         configuration_id=configuration_id,
+        recording=None if recorder is None else _finished(recorder, sim),
+    )
+
+
+def _finished(recorder: RecordingRobot, sim: object) -> Recording:
+    return recorder.finish(
+        robot=str(sim.robot.name),  # type: ignore[attr-defined]
+        engine=str(getattr(sim, "engine", type(sim).__name__)),
+        com=sim.trajectory(),  # type: ignore[attr-defined]
     )
 
 

@@ -159,6 +159,11 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
             self._lateral += inertial.mass_kg * float(inertial.com_m @ self.axis)
             total_mass += inertial.mass_kg
         self._lateral /= total_mass
+        root = self.assembly.root
+        self._root_body = self._bodies[self._groups[root]]
+        hinge = self._plane(self.assembly.body_origin(root)[None, :])[0] + (dx, lift)
+        self._root_local = tuple((hinge - np.asarray(tuple(self._root_body.position))).tolist())
+        self._root_lateral = float(self.assembly.body_origin(root) @ self.axis)
         self._masses = np.array([b.mass for b in self._bodies])
         ground = pymunk.Segment(space.static_body, (-1000.0, 0.0), (1000.0, 0.0), 0.0)
         ground.friction = s.friction
@@ -244,6 +249,18 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
     def joint_angles(self) -> list[float]:
         """Measured joint angles (degrees)."""
         return [math.degrees(a) for a in self._measured_rad()]
+
+    def base_pose(self) -> tuple[list[float], list[float]]:
+        """World pose of the root body's frame (its hinge point): ``(xyz m, xyzw)``.
+
+        The plane point maps back to 3-D as in :meth:`centre_of_mass`; the body's pymunk
+        angle is a rotation about the common hinge axis.
+        """
+        x, y = self._root_body.local_to_world(self._root_local)
+        position = x * self.u + self._root_lateral * self.axis + np.array([0.0, 0.0, y])
+        half = 0.5 * float(self._root_body.angle)
+        quaternion = [*(math.sin(half) * self.axis).tolist(), math.cos(half)]
+        return [float(v) for v in position], [float(v) for v in quaternion]
 
     # --------------------------------------------------------------- helpers
     def centre_of_mass(self) -> np.ndarray:
