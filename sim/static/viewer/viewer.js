@@ -112,6 +112,7 @@
       this.camera.up.set(0, 0, 1);
       this.controls = new THREE.OrbitControls(this.camera, this.renderer.domElement);
       this.controls.enableDamping = false;
+      this.controls.addEventListener("change", () => { this._dirty = true; });
       this.scene.add(new THREE.HemisphereLight(0xffffff, 0x667766, 2.2));
       const sun = new THREE.DirectionalLight(0xffffff, 1.6);
       sun.position.set(0.6, -0.8, 1.4);
@@ -218,6 +219,7 @@
         hinge.body.quaternion.setFromAxisAngle(hinge.axis, (deg * Math.PI) / 180);
       }
       this.robot.updateMatrixWorld(true);
+      this._dirty = true;
       this.frame = k;
       if (this.comTimes.length) {
         const shown = frameAt(this.comTimes, this.time) + 1;
@@ -252,6 +254,7 @@
       this.renderer.render(this.scene, this.camera);
     }
 
+    // Draws only when something changed (software WebGL is expensive when idle).
     _tick(now) {
       if (this.playing) {
         if (this._last !== null) {
@@ -261,7 +264,10 @@
         }
         this._last = now;
       }
-      this.render();
+      if (this._dirty) {
+        this._dirty = false;
+        this.render();
+      }
     }
 
     // ------------------------------------------------------------------------ camera
@@ -307,6 +313,7 @@
       this.raycaster.setFromCamera(this.pointer, this.camera);
       const hit = this.raycaster.intersectObjects(this.meshes, false)[0];
       this._highlight(hit ? hit.object : null);
+      this._dirty = true;
       if (hit) {
         const { module, half } = hit.object.userData;
         this.tooltip.textContent = `module ${module} (${half} half)`;
