@@ -49,7 +49,13 @@ def _load_robot(name_or_path: str) -> Robot:
 
 
 def simulate_individual(
-    robot: str | Robot, gait_table: GaitTable, frequency_hz: float, time_s: float, engine: str
+    robot: str | Robot,
+    gait_table: GaitTable,
+    frequency_hz: float,
+    time_s: float,
+    engine: str,
+    *,
+    record_fps: float | None = None,
 ) -> Episode:
     """Simulate one open-loop episode of ``gait_table``.
 
@@ -63,12 +69,19 @@ def simulate_individual(
         frequency_hz: oscillator frequency of the configuration.
         time_s: simulated evaluation time.
         engine: ``"bullet"`` or ``"planar"``.
+        record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
     """
     from hormodular.sim import evaluate_gait
 
     loaded = _load_robot(robot) if isinstance(robot, str) else robot
     return evaluate_gait(
-        loaded, gait_table, frequency_hz, time_s=time_s, engine=engine, controller="open-loop"
+        loaded,
+        gait_table,
+        frequency_hz,
+        time_s=time_s,
+        engine=engine,
+        controller="open-loop",
+        record_fps=record_fps,
     )
 
 

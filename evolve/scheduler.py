@@ -46,6 +46,8 @@ R = TypeVar("R")
 
 #: Points kept of the best gait's trajectory (enough for a chart, small in the database).
 TRAJECTORY_POINTS = 200
+#: Frames per second of the best gait's 3-D replay (the viewer interpolates between them).
+REPLAY_FPS = 12.5
 
 
 class RunInterrupted(Exception):
@@ -246,15 +248,21 @@ class WithRobotFile:
         return self.function(replace(task, robot=str(path)))
 
 
-def best_trajectory(task: EvaluationTask) -> list[list[float]]:
-    """Replay one individual in the simulator and return its ``[t, x, y, z]`` path (s, m).
+def best_trajectory(task: EvaluationTask) -> dict[str, Any]:
+    """Replay one individual in the simulator: its path and its recording for the 3-D viewer.
 
     Runs in a worker process, through the engine's own episode function (a fresh simulator,
-    so the path is the one that earned the stored speed); thinned to at most
-    :data:`TRAJECTORY_POINTS` rows.
+    so the path is the one that earned the stored speed).
+
+    Returns:
+        ``{"trajectory": [[t, x, y, z], ...], "replay": {"tree", "recording"}}``: the path
+        (s, m) thinned to at most :data:`TRAJECTORY_POINTS` rows; the robot's bodies and
+        kinematic tree (``hormodular.sim.viewer.viewer_tree``) and the episode recorded at
+        :data:`REPLAY_FPS` (the ``sim run --record`` document).
     """
     from hormodular.controller import GaitParameters, GaitTable
-    from hormodular.evolve.fitness import simulate_individual
+    from hormodular.evolve.fitness import _load_robot, simulate_individual
+    from hormodular.sim.viewer import viewer_tree
 
     table = GaitTable(
         entries={
@@ -262,12 +270,19 @@ def best_trajectory(task: EvaluationTask) -> list[list[float]]:
             for module_id, a, o, p in task.rows
         }
     )
-    episode = simulate_individual(task.robot, table, task.frequency_hz, task.time_s, task.engine)
+    robot = _load_robot(task.robot)
+    episode = simulate_individual(
+        robot, table, task.frequency_hz, task.time_s, task.engine, record_fps=REPLAY_FPS
+    )
     path = np.asarray(episode.trajectory, dtype=float).reshape(-1, 4)
     if len(path) > TRAJECTORY_POINTS:
         keep = np.unique(np.linspace(0, len(path) - 1, TRAJECTORY_POINTS).round().astype(int))
         path = path[keep]
-    return [[round(float(v), 5) for v in row] for row in path if np.all(np.isfinite(row))]
+    trajectory = [[round(float(v), 5) for v in row] for row in path if np.all(np.isfinite(row))]
+    replay = None
+    if episode.recording is not None and not episode.failed:
+        replay = {"tree": viewer_tree(robot), "recording": episode.recording.to_json()}
+    return {"trajectory": trajectory, "replay": replay}
 
 
 @dataclass
@@ -288,7 +303,8 @@ class Scheduler:
         max_runs: runs executed concurrently by this process.
         robots_dir: server-owned folder for uploaded robots' validated YAML.
         fitness: task scoring function (the simulator by default).
-        trajectory: task replay function for the best gait's path (``None`` = skip).
+        trajectory: task replay function for the best gait: ``{"trajectory": path,
+            "replay": 3-D replay or None}`` (``None`` = skip), see :func:`best_trajectory`.
         lease_s: a running run whose owner has not refreshed it for this long is taken over.
         poll_s: how often the queue is looked at when idle.
     """
@@ -301,7 +317,7 @@ class Scheduler:
         max_runs: int,
         robots_dir: Path,
         fitness: Callable[[EvaluationTask], float] = evaluate_task,
-        trajectory: Callable[[EvaluationTask], list[list[float]]] | None = best_trajectory,
+        trajectory: Callable[[EvaluationTask], dict[str, Any]] | None = best_trajectory,
         lease_s: float = 30.0,
         poll_s: float = 0.5,
     ) -> None:
@@ -489,7 +505,8 @@ class Scheduler:
     ) -> dict[str, Any] | None:
         """The best individual as stored: gait/frequency texts, rows and its trajectory.
 
-        The trajectory is one extra simulation, run only when the best individual changed.
+        The trajectory and the 3-D replay are one extra simulation, run only when the best
+        individual changed.
         """
         from hormodular.evolve.rundir import frequency_table_text
 
@@ -498,13 +515,16 @@ class Scheduler:
             return None
         payload = best.to_dict()
         payload["frequency_table"] = frequency_table_text(best.configuration_id, best.frequency_hz)
-        payload["trajectory"] = None
+        payload["trajectory"] = payload["replay"] = None
         if previous is not None and previous.get("genome") == payload["genome"]:
             payload["trajectory"] = previous.get("trajectory")
+            payload["replay"] = previous.get("replay")
         elif self.trajectory is not None and math.isfinite(best.speed_cm_s):
             task = evolution.tasks(np.asarray([best.genome], dtype=float))[0]
             try:
-                payload["trajectory"] = evolution.evaluator.map(wrap(self.trajectory), [task])[0]
+                replayed = evolution.evaluator.map(wrap(self.trajectory), [task])[0]
+                payload["trajectory"] = replayed["trajectory"]
+                payload["replay"] = replayed.get("replay")
             except RunInterrupted:
                 raise
             except Exception:

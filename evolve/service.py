@@ -36,6 +36,8 @@ from hormodular.evolve.scheduler import (
     materialise_robot,
 )
 from hormodular.evolve.store import FINAL_STATUSES, RunRecord, RunStore, SqlRunStore
+from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
+from hormodular.sim.viewer import viewer_meshes
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -156,6 +158,18 @@ class BestOut(BaseModel):
     gait_table: str
     frequency_table: str
     trajectory: list[list[float]] | None
+    has_replay: bool = Field(False, description="GET .../replay has its 3-D replay")
+
+
+class ReplayOut(BaseModel):
+    """The best gait's 3-D replay: the viewer's robot model and the recorded episode.
+
+    ``model`` is ``hormodular.sim.viewer.viewer_model`` (bodies, kinematic tree, base64 STL
+    meshes); ``recording`` the ``sim run --record`` document (docs/viewer.md).
+    """
+
+    model: dict[str, Any]
+    recording: dict[str, Any]
 
 
 class Health(BaseModel):
@@ -233,6 +247,9 @@ def create_app(
         max_body_size=settings.max_upload_bytes + 64 * 1024,
     )
     app.include_router(_api_router())
+    # Before /static, which would otherwise take /static/viewer/... too.
+    # The 3-D viewer's scripts (three.js bundle, viewer) are those of ``sim view`` pages.
+    app.mount("/static/viewer", StaticFiles(directory=VIEWER_STATIC_DIR), name="viewer")
     app.mount("/static", StaticFiles(directory=STATIC_DIR), name="static")
     generate_openapi = app.openapi
 
@@ -541,7 +558,18 @@ def _api_router() -> APIRouter:
     @router.get("/runs/{run_id}/best", response_model=BestOut, responses=responses)
     def best(run: Run, service: Context) -> BestOut:
         """The best gait so far, its parameters and its trajectory."""
-        return BestOut.model_validate(_best(run, service), from_attributes=False)
+        payload = _best(run, service)
+        has_replay = payload.get("replay") is not None
+        return BestOut.model_validate({**payload, "has_replay": has_replay}, from_attributes=False)
+
+    @router.get("/runs/{run_id}/replay", response_model=ReplayOut, responses=responses)
+    def replay(run: Run, service: Context) -> ReplayOut:
+        """The best gait replayed in 3-D: recorded when the best gait changed."""
+        stored = _best(run, service).get("replay")
+        if stored is None:
+            raise HTTPException(404, f"run {run.id!r} has no 3-D replay of its best gait yet")
+        model = {**stored["tree"], **viewer_meshes(stored["tree"]["servo"])}
+        return ReplayOut(model=model, recording=stored["recording"])
 
     @router.get("/runs/{run_id}/gait-table", response_class=PlainTextResponse, responses=responses)
     def gait_table(run: Run, service: Context) -> PlainTextResponse:

@@ -7,6 +7,8 @@ const ui = {
   selected: null,
   history: [],
   stream: null,
+  viewer: null,
+  replayKey: null,
 };
 
 const $ = (selector) => document.querySelector(selector);
@@ -71,6 +73,7 @@ async function refreshRuns() {
     for (const text of [run.id, run.robot, run.optimizer, run.status, `${run.generation}/${run.generations}`, fmt(run.best_speed_cm_s)]) {
       const cell = document.createElement("td");
       cell.textContent = text;
+      cell.title = text;
       row.append(cell);
     }
     const badge = document.createElement("span");
@@ -138,6 +141,7 @@ async function showBest(runId) {
     if (error.status === 404) {
       $("#best-table tbody").replaceChildren();
       drawTrajectory($("#trajectory-chart"), null);
+      clearReplay("The best gait is replayed here once a generation is done.");
       return;
     }
     throw error;
@@ -156,6 +160,35 @@ async function showBest(runId) {
   $("#best-table tbody").replaceChildren(...rows);
   $("#best-frequency").textContent = `frequency ${fmt(best.frequency_hz, 3)} Hz · speed ${fmt(best.speed_cm_s)} cm/s (generation ${best.generation})`;
   drawTrajectory($("#trajectory-chart"), best.trajectory);
+  await showReplay(runId, best);
+}
+
+function clearReplay(message) {
+  if (ui.viewer) ui.viewer.dispose();
+  ui.viewer = null;
+  ui.replayKey = null;
+  $("#replay").replaceChildren();
+  $("#replay-note").textContent = "";
+  $("#replay-empty").textContent = message;
+  $("#replay-empty").hidden = false;
+}
+
+// The best gait in 3-D (recorded by the service when the best changed); remounted only
+// when the best gait changes.
+async function showReplay(runId, best) {
+  if (!best.has_replay) {
+    clearReplay("No 3-D replay of the best gait yet.");
+    return;
+  }
+  const key = `${runId}/${best.generation}/${best.speed_cm_s}`;
+  if (ui.replayKey === key) return;
+  ui.replayKey = key;
+  const data = await (await api(`/api/runs/${runId}/replay`)).json();
+  if (runId !== ui.selected || ui.replayKey !== key) return;
+  if (ui.viewer) ui.viewer.dispose();
+  $("#replay-empty").hidden = true;
+  ui.viewer = HormodularViewer.mount($("#replay"), data);
+  $("#replay-note").textContent = `· ${fmt(best.speed_cm_s)} cm/s, generation ${best.generation}`;
 }
 
 // Server-sent events read through fetch, so that the Authorization header can be sent
@@ -202,6 +235,7 @@ async function selectRun(runId) {
   if (ui.stream) ui.stream.abort();
   ui.selected = runId;
   ui.history = [];
+  clearReplay("The best gait is replayed here once a generation is done.");
   $("#empty").hidden = true;
   $("#run").hidden = false;
   document.querySelectorAll("#runs tbody tr").forEach((row) => {

@@ -9,6 +9,7 @@
 (function () {
   const SPEEDS = [0.25, 0.5, 1, 2, 4];
   const BACKGROUND = 0xeef2f6;
+  const instances = []; // live viewers, newest last
 
   function decodeBase64(text) {
     const bytes = atob(text);
@@ -56,9 +57,11 @@
       this.setTime(0);
       this._frameCamera();
       this._resize();
-      new ResizeObserver(() => this._resize()).observe(this.stage);
+      this._observer = new ResizeObserver(() => this._resize());
+      this._observer.observe(this.stage);
       this.renderer.setAnimationLoop((now) => this._tick(now));
       this.play();
+      instances.push(this);
       container.dataset.ready = "true";
     }
 
@@ -249,6 +252,18 @@
       this.playButton.textContent = "Play";
     }
 
+    // Stop drawing and free the WebGL context (browsers allow only a few at once).
+    dispose() {
+      this.renderer.setAnimationLoop(null);
+      this._observer.disconnect();
+      this.controls.dispose();
+      this.renderer.dispose();
+      this.renderer.forceContextLoss();
+      this.container.replaceChildren();
+      delete this.container.dataset.ready;
+      instances.splice(instances.indexOf(this), 1);
+    }
+
     render() {
       this.controls.update();
       this.renderer.render(this.scene, this.camera);
@@ -335,6 +350,7 @@
 
   window.HormodularViewer = {
     ReplayViewer,
+    instances,
     mount(container, data) {
       return new ReplayViewer(container, data);
     },
