@@ -2,7 +2,9 @@
 
 Writes ``out/sim/urdf/<servo>/<robot>.urdf`` with the module meshes shared in
 ``out/sim/urdf/<servo>/meshes/``. The URDFs come from the CAD modules (computed
-here, so the stage does not depend on the ``cad`` stage's files).
+here, so the stage does not depend on the ``cad`` stage's files). Also the 3-D replay
+page of the tripod's default gait, ``out/sim/view/tripod/index.html`` (as ``hormodular sim
+view MultiDof-7-tripod --out ...``).
 """
 
 from __future__ import annotations
@@ -36,4 +38,32 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
         artifacts.append(
             Artifact(folder, f"URDF of {len(written)} robots with {servo_name} modules")
         )
+    artifacts.append(_tripod_view(Path(out) / "sim" / "view" / "tripod"))
+    if json_lines:
+        print(json.dumps({"stage": "sim", "view": str(artifacts[-1].path)}))
     return artifacts
+
+
+#: Simulated seconds of the replay page ``hormodular build`` writes (``sim view``'s default).
+VIEW_SECONDS = 10.0
+
+
+def _tripod_view(folder: Path) -> Artifact:
+    """The replay page of MultiDof-7-tripod walking its default gait (PyBullet)."""
+    import warnings
+
+    from hormodular.robots import load_robot
+    from hormodular.sim.episode import evaluate_gait
+    from hormodular.sim.gaits import default_gait
+    from hormodular.sim.recording import DEFAULT_FPS
+    from hormodular.sim.viewer import viewer_model, write_viewer_page
+
+    robot = load_robot("MultiDof-7-tripod")
+    _, table, frequency = default_gait(robot)
+    with warnings.catch_warnings():  # the thesis gait clamps |O| + A > 90 deg: known
+        warnings.simplefilter("ignore")
+        episode = evaluate_gait(
+            robot, table, frequency, time_s=VIEW_SECONDS, record_fps=DEFAULT_FPS
+        )
+    page = write_viewer_page(folder, viewer_model(robot), episode.recording)
+    return Artifact(page, f"3-D replay page of {robot.name}, {VIEW_SECONDS:.0f} s (sim view)")

@@ -75,6 +75,7 @@ def evaluate_hormone(
     servo: object = "futaba3003s",
     settings: SimSettings | None = None,
     engine: str = "bullet",
+    record_fps: float | None = None,
 ) -> Episode:
     """Simulate ``robot`` under the hormone controller for ``time_s`` seconds.
 
@@ -91,6 +92,7 @@ def evaluate_hormone(
             e.g. ``load_role_library(folder)`` of evolved tables), over the bundled ones.
         time_s, servo, settings, engine: as :func:`hormodular.sim.evaluate_gait`; the
             simulated IMU needs ``engine="bullet"``.
+        record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
 
     Returns:
         The :class:`Episode`; ``extra`` holds ``protocol``, ``signature`` and
@@ -122,10 +124,10 @@ def evaluate_hormone(
         sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
     outcome: dict[str, object] = {}
 
-    def drive() -> tuple[dict[int, int], int | None]:
+    def drive(interface) -> tuple[dict[int, int], int | None]:
         controller = ModularRobot(
             robot,  # type: ignore[arg-type]
-            sim,  # type: ignore[arg-type]
+            interface,
             tables,  # type: ignore[arg-type]
             frequencies,
             protocol=protocol,
@@ -136,7 +138,7 @@ def evaluate_hormone(
         return {int(k): int(v) for k, v in run.ids.items()}, run.configuration_id
 
     try:
-        episode = _episode(sim, drive)
+        episode = _episode(sim, drive, record_fps)
     finally:
         sim.close()  # type: ignore[attr-defined]
     episode.extra.update(protocol=protocol, imu_noise_deg=imu_noise_deg, **outcome)

@@ -136,7 +136,12 @@ def sim_run_hormone(args: argparse.Namespace) -> int:
         servo=servo,
         settings=settings,
         engine=args.engine,
+        record_fps=args.record_fps if getattr(args, "record", None) else None,
     )
+    if episode.recording is not None:
+        from hormodular.sim.recording import write_recording
+
+        write_recording(args.record, episode.recording)
     if args.trajectory:
         lines = ["t_s,x_m,y_m,z_m"] + [
             ",".join(f"{v:.6f}" for v in row) for row in episode.trajectory.tolist()

@@ -124,7 +124,8 @@ def test_the_best_gait_replays_in_3d_and_the_runs_table_fits(webgl_browser, tmp_
             assert overflow["clipped"] == [], (width, overflow)  # only ids are cut
             if shots:
                 driver.execute_script("window.dashboardViewer().setTime(1.0)")
-                driver.save_screenshot(str(Path(shots) / f"service-dashboard-replay-{width}.png"))
+                if width == 1280:
+                    driver.save_screenshot(str(Path(shots) / "service-dashboard-replay.png"))
         # Selecting the other run replaces the replay (one WebGL context at a time).
         driver.execute_script(select, runs[1])
         wait.until(

@@ -136,6 +136,10 @@ def test_sim_run_record_writes_a_loadable_file_and_sim_view_rejects_bad_input(tm
     loaded = load_recording(record)
     assert loaded.robot == "Kusanagi-2" and loaded.engine == "planar" and len(loaded.t) == 11
     assert loaded.t.tolist() == pytest.approx([0.1 * k for k in range(11)])
+    hormone = tmp_path / "hormone.json"
+    argv = ["sim", "run", "Kusanagi-2", "--engine", "planar", "--controller", "hormone"]
+    assert main([*argv, "--time", "0.5", "--record", str(hormone)]) == 0
+    assert load_recording(hormone).t[-1] == pytest.approx(0.5)
     capsys.readouterr()
     out = tmp_path / "page"
     not_json = tmp_path / "broken.json"
