@@ -49,7 +49,7 @@ def webgl_browser(tmp_path: Path):
     """Factory of headless Chromiums with SwiftShader WebGL: ``webgl_browser(width, height)``.
 
     Each has a fresh profile and keeps the console log (``driver.get_log("browser")``);
-    all are closed after the test.
+    ``downloads=FOLDER`` saves downloads there without asking. All are closed after the test.
     """
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
@@ -58,7 +58,7 @@ def webgl_browser(tmp_path: Path):
         pytest.fail("Debian's chromium and chromium-driver are needed")
     drivers = []
 
-    def make(width: int = 1280, height: int = 900):
+    def make(width: int = 1280, height: int = 900, *, downloads: Path | None = None):
         options = webdriver.ChromeOptions()
         options.binary_location = str(CHROMIUM)
         for flag in (
@@ -75,6 +75,12 @@ def webgl_browser(tmp_path: Path):
         ):
             options.add_argument(flag)
         options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+        if downloads is not None:
+            prefs = {
+                "download.default_directory": str(downloads),
+                "download.prompt_for_download": False,
+            }
+            options.add_experimental_option("prefs", prefs)
         driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=options)
         drivers.append(driver)
         return driver

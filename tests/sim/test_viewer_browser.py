@@ -69,6 +69,21 @@ def _robot_pixels(image: np.ndarray) -> np.ndarray:
     return orange | dark
 
 
+def _hover_robot(driver, wait: WebDriverWait):
+    """Move the pointer onto a robot pixel; return the tooltip once it shows."""
+    image = _canvas(driver)
+    ys, xs = np.nonzero(_robot_pixels(image))
+    pick = len(xs) // 2
+    canvas = driver.find_element(By.CSS_SELECTOR, ".hv-stage canvas")
+    scale = image.shape[1] / canvas.size["width"]
+    dx = xs[pick] / scale - canvas.size["width"] / 2
+    dy = ys[pick] / scale - canvas.size["height"] / 2
+    ActionChains(driver).move_to_element_with_offset(canvas, int(dx), int(dy)).perform()
+    tooltip = driver.find_element(By.CSS_SELECTOR, ".hv-tooltip")
+    wait.until(lambda d: tooltip.is_displayed())
+    return tooltip
+
+
 def _console_errors(driver) -> list[dict]:
     return [entry for entry in driver.get_log("browser") if entry["level"] == "SEVERE"]
 
@@ -132,16 +147,7 @@ def test_the_page_replays_the_robot_from_file_url(page, webgl_browser) -> None:
 
     # Hovering a module names it.
     driver.find_element(By.CSS_SELECTOR, ".hv-play").click()  # pause
-    image = _canvas(driver)
-    ys, xs = np.nonzero(_robot_pixels(image))
-    pick = len(xs) // 2
-    canvas = driver.find_element(By.CSS_SELECTOR, ".hv-stage canvas")
-    scale = image.shape[1] / canvas.size["width"]
-    dx = xs[pick] / scale - canvas.size["width"] / 2
-    dy = ys[pick] / scale - canvas.size["height"] / 2
-    ActionChains(driver).move_to_element_with_offset(canvas, int(dx), int(dy)).perform()
-    tooltip = driver.find_element(By.CSS_SELECTOR, ".hv-tooltip")
-    wait.until(lambda d: tooltip.is_displayed())
+    tooltip = _hover_robot(driver, wait)
     assert tooltip.text.startswith("module ") and "half" in tooltip.text
     module = int(tooltip.text.split()[1])
     assert 0 <= module < 7
@@ -164,7 +170,7 @@ def test_the_page_replays_the_robot_from_file_url(page, webgl_browser) -> None:
     if shots:
         driver.set_window_size(1000, 640)
         driver.execute_script("window.hormodularViewer.setTime(1.6)")
-        canvas = driver.find_element(By.CSS_SELECTOR, ".hv-stage canvas")
-        ActionChains(driver).move_to_element_with_offset(canvas, int(dx), int(dy)).perform()
+        time.sleep(0.5)  # the resize is observed and drawn
+        _hover_robot(driver, wait)
         time.sleep(0.5)
         driver.save_screenshot(str(Path(shots) / "viewer-tripod.png"))

@@ -295,7 +295,7 @@
       const centre = box.getCenter(new THREE.Vector3());
       const radius = Math.max(0.12, box.getSize(new THREE.Vector3()).length());
       this.controls.target.copy(centre);
-      this.camera.position.copy(centre).add(new THREE.Vector3(0.8, -1.1, 0.75).multiplyScalar(radius));
+      this.camera.position.copy(centre).add(new THREE.Vector3(0.62, -0.86, 0.6).multiplyScalar(radius));
       this.camera.lookAt(centre);
       this._followed = centre.clone();
       this.controls.update();
