@@ -63,9 +63,8 @@ def _overflow(driver) -> dict[str, float]:
 
 
 def test_the_best_gait_replays_in_3d_and_the_runs_table_fits(webgl_browser, tmp_path) -> None:
-    service = ServiceProcess(
-        f"sqlite:///{tmp_path / 'runs.db'}", tmp_path / "service.log", "--workers", "1"
-    )
+    # Two workers and two concurrent runs (ServiceProcess's defaults).
+    service = ServiceProcess(f"sqlite:///{tmp_path / 'runs.db'}", tmp_path / "service.log")
     try:
         runs = []
         for robot in ("MultiDof-7-tripod", LONG_ROBOT):

@@ -90,7 +90,7 @@ def _console_errors(driver) -> list[dict]:
 
 def test_the_page_replays_the_robot_from_file_url(page, webgl_browser) -> None:
     index, pybullet_frames = page
-    driver = webgl_browser(1100, 760)
+    driver = webgl_browser(960, 640)
     driver.get(index.as_uri())
     wait = WebDriverWait(driver, 60)
     wait.until(lambda d: d.execute_script("return document.querySelector('#viewer').dataset.ready"))
