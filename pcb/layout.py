@@ -16,11 +16,15 @@ import time
 from pathlib import Path
 from typing import Any
 
-from hormodular.pcb.circuit import NO_CONNECT, Circuit, Part, load_circuit
+from shapely.geometry import box
+from shapely.ops import unary_union
+
+from hormodular.pcb.circuit import NO_CONNECT, Circuit, Part, Pour, load_circuit
 from hormodular.pcb.library import LIBRARY, MOUNTING_HOLE, library_symbol, symbol_pins
 from hormodular.pcb.outline import BoardOutline, board_outline
-from hormodular.pcb.router import BOTTOM, TOP, Hole, Pad, Router, RouteResult, Rules
+from hormodular.pcb.router import BOTTOM, TOP, Hole, Pad, Region, Router, RouteResult, Rules
 from hormodular.pcb.schematic import stable_uuid
+from hormodular.pcb.silkscreen import place_labels, place_references
 
 log = logging.getLogger("hormodular.pcb")
 
@@ -28,8 +32,8 @@ log = logging.getLogger("hormodular.pcb")
 ORIGIN = (100.0, 100.0)
 GROUND = "GND"
 KIID_SEED = 20140613
-#: Ground plane pull-back around the mounting holes (screw heads, washers).
-HOLE_PLANE_CLEARANCE_MM = 0.6
+#: Clearance of every pour to other nets (mm).
+POUR_CLEARANCE_MM = 0.3
 
 
 def to_kicad(x_mm: float, y_mm: float) -> tuple[float, float]:
@@ -78,7 +82,7 @@ def _set_fields(pcbnew: Any, footprint: Any, part: Part) -> None:
     for name, value in (
         ("MPN", part.mpn),
         ("Manufacturer", part.manufacturer),
-        ("BOM line", f"thesis A.1 {part.thesis_line}"),
+        ("BOM line", part.bom_line),
     ):
         field = pcbnew.PCB_FIELD(footprint, footprint.GetNextFieldId(), name)
         field.SetText(value)
@@ -147,7 +151,10 @@ def _place(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutline, pre
         hole.SetPosition(_point(pcbnew, *to_kicad(x, y)))
 
 
-def _router_inputs(pcbnew: Any, board: Any) -> tuple[list[Pad], list[Hole]]:
+def _router_inputs(
+    pcbnew: Any, board: Any, keepout_radius_mm: float
+) -> tuple[list[Pad], list[Hole]]:
+    """Pads and holes for the router; a hole blocks its whole keepout (copper edge outside)."""
     pads: list[Pad] = []
     holes: list[Hole] = []
     for fp in board.GetFootprints():
@@ -155,8 +162,10 @@ def _router_inputs(pcbnew: Any, board: Any) -> tuple[list[Pad], list[Hole]]:
             pos = pad.GetPosition()
             x, y = pcbnew.ToMM(pos.x), pcbnew.ToMM(pos.y)
             if pad.GetAttribute() == pcbnew.PAD_ATTRIB_NPTH:
-                holes.append(Hole(x, y, pcbnew.ToMM(pad.GetDrillSize().x) / 2))
+                holes.append(Hole(x, y, keepout_radius_mm - Rules().clearance))
                 continue
+            if not (pad.IsOnLayer(pcbnew.F_Cu) or pad.IsOnLayer(pcbnew.B_Cu)):
+                continue  # paste-only pads
             layers = tuple(
                 layer
                 for layer, kid in ((TOP, pcbnew.F_Cu), (BOTTOM, pcbnew.B_Cu))
@@ -181,11 +190,50 @@ def _router_inputs(pcbnew: Any, board: Any) -> tuple[list[Pad], list[Hole]]:
     return pads, holes
 
 
+def _board_xy(x: float, y: float) -> tuple[float, float]:
+    """KiCad page coordinates back to the board frame."""
+    return x - ORIGIN[0], ORIGIN[1] - y
+
+
+def _in_pour(circuit: Circuit, pad: Pad) -> bool:
+    return any(p.contains(*_board_xy(pad.x, pad.y)) for p in circuit.pours_of(pad.net))
+
+
+def net_members(circuit: Circuit, net: str, pads: list[Pad]) -> list[Pad]:
+    """The pads the router must join for ``net``, in the order it joins them.
+
+    A net with a pour needs tracks only to its pads outside the pour, joined to the pour
+    through its nearest pad inside. Passives (R, C, D) come last, so they end up as stubs
+    off the tree, never on the path between a connector and its loads.
+    """
+    members = [p for p in pads if p.net == net]
+    inside = [p for p in members if _in_pour(circuit, p)]
+    if inside:
+        outside = [p for p in members if p not in inside]
+        if not outside:
+            return []
+        anchor = min(inside, key=lambda p: min(math.hypot(p.x - q.x, p.y - q.y) for q in outside))
+        members = [anchor, *outside]
+    return sorted(members, key=lambda p: p.name[:1] in ("R", "C", "D"))
+
+
+def _regions(circuit: Circuit) -> list[Region]:
+    regions = []
+    for pour in circuit.pours:
+        if pour.layer != "F.Cu":
+            continue
+        for x0, y0, x1, y1 in pour.rects:
+            kx0, ky1 = to_kicad(x0, y0)
+            kx1, ky0 = to_kicad(x1, y1)
+            regions.append(Region(pour.net, kx0, ky0, kx1, ky1, pour.admits))
+    return regions
+
+
 def _route_order(circuit: Circuit, pads: list[Pad]) -> list[str]:
     """Wide (supply) nets first, then the others by the size of their bounding box."""
     by_net: dict[str, list[Pad]] = {}
     for pad in pads:
-        if pad.net and pad.net != GROUND:
+        if pad.net and pad.net != GROUND and net_members(circuit, pad.net, pads):
             by_net.setdefault(pad.net, []).append(pad)
 
     def key(net: str) -> tuple[float, float, str]:
@@ -199,7 +247,7 @@ def _route_order(circuit: Circuit, pads: list[Pad]) -> list[str]:
 
 
 #: Routing passes: after a pass with failures, the failed nets go first in the next one.
-ROUTING_PASSES = 4
+ROUTING_PASSES = 6
 
 
 def _route_pass(
@@ -212,14 +260,15 @@ def _route_pass(
         pads=pads,
         holes=holes,
         rules=Rules(),
+        regions=_regions(circuit),
+        open_nets=(GROUND,),
     )
     result = RouteResult()
     for pad in pads:
         if pad.net == GROUND and pad.layers == (TOP,):
             router.connect_to_plane(pad, circuit.track_width_mm(GROUND), result)
     for net in order:
-        members = [p for p in pads if p.net == net]
-        router.route_net(net, members, circuit.track_width_mm(net), result)
+        router.route_net(net, net_members(circuit, net, pads), circuit.track_width_mm(net), result)
     return result
 
 
@@ -230,9 +279,11 @@ def route(
 
     A pass that leaves connections unrouted is repeated from scratch with the failed nets
     moved to the front (a deterministic rip-up of everything), up to ``ROUTING_PASSES``
-    times; the last pass's result is returned.
+    times; nets that failed in earlier passes stay in front, behind the newest failures.
+    The last pass's result is returned.
     """
-    order = _route_order(circuit, pads)
+    base = _route_order(circuit, pads)
+    order, front = base, []
     result = RouteResult()
     for attempt in range(ROUTING_PASSES):
         result = _route_pass(circuit, outline, pads, holes, order)
@@ -240,7 +291,8 @@ def route(
             break
         failed = list(dict.fromkeys(entry.split(":", 1)[0] for entry in result.failed))
         log.warning("pass %d: unrouted %s; retrying them first", attempt + 1, ", ".join(failed))
-        order = failed + [net for net in order if net not in failed]
+        front = failed + [net for net in front if net not in failed]
+        order = front + [net for net in base if net not in front]
     return result
 
 
@@ -265,136 +317,96 @@ def _add_copper(pcbnew: Any, board: Any, result: RouteResult) -> None:
         board.Add(via)
 
 
+def _zone_outline(pcbnew: Any, zone: Any, rings: list[list[tuple[float, float]]]) -> None:
+    poly = zone.Outline()
+    for ring in rings:
+        poly.NewOutline()
+        for x, y in ring:
+            poly.Append(pcbnew.FromMM(x), pcbnew.FromMM(y))
+
+
+def _pour_rings(pour: Pour) -> list[list[tuple[float, float]]]:
+    """The pour's rectangles merged into polygons (KiCad coordinates, open rings)."""
+    shape = unary_union([box(*r) for r in pour.rects])
+    polygons = list(getattr(shape, "geoms", [shape]))
+    return [[to_kicad(x, y) for x, y in list(p.exterior.coords)[:-1]] for p in polygons]
+
+
+def _pours(pcbnew: Any, board: Any, circuit: Circuit) -> None:
+    """The circuit's copper pours, connected solidly to their pads (SMD parts only)."""
+    for priority, pour in enumerate(circuit.pours, start=1):
+        zone = pcbnew.ZONE(board)
+        zone.SetLayer(pcbnew.F_Cu if pour.layer == "F.Cu" else pcbnew.B_Cu)
+        zone.SetNet(board.FindNet(pour.net))
+        zone.SetZoneName(pour.name)
+        zone.SetAssignedPriority(priority)
+        _zone_outline(pcbnew, zone, _pour_rings(pour))
+        zone.SetLocalClearance(pcbnew.FromMM(POUR_CLEARANCE_MM))
+        zone.SetMinThickness(pcbnew.FromMM(0.25))
+        zone.SetPadConnection(pcbnew.ZONE_CONNECTION_FULL)
+        zone.SetIslandRemovalMode(pcbnew.ISLAND_REMOVAL_MODE_ALWAYS)
+        board.Add(zone)
+
+
+def _keepouts(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutline) -> None:
+    """Rule areas around the mounting holes: no track, via or pour on either layer.
+
+    Pads are kept out by the ``mounting hole keepout`` design rule (hole clearance), which
+    also covers every other copper item, so DRC reports anything inside either way.
+    """
+    steps = 48
+    # the polygon circumscribes the keepout circle, so no copper comes inside it
+    radius = circuit.electrical.mounting_hole_keepout_mm / 2 / math.cos(math.pi / steps) + 0.01
+    for x, y, _diameter in outline.holes:
+        keepout = pcbnew.ZONE(board)
+        keepout.SetIsRuleArea(True)
+        keepout.SetDoNotAllowCopperPour(True)
+        keepout.SetDoNotAllowTracks(True)
+        keepout.SetDoNotAllowVias(True)
+        keepout.SetDoNotAllowPads(False)  # the hole itself; other pads: the DRU rule
+        keepout.SetDoNotAllowFootprints(False)
+        keepout.SetLayerSet(pcbnew.LSET.AllCuMask())
+        keepout.SetZoneName(f"screw keepout {x:+g},{y:+g}")
+        hx, hy = to_kicad(x, y)
+        ring = [
+            (
+                hx + radius * math.cos(2 * math.pi * k / steps),
+                hy + radius * math.sin(2 * math.pi * k / steps),
+            )
+            for k in range(steps)
+        ]
+        _zone_outline(pcbnew, keepout, [ring])
+        board.Add(keepout)
+
+
 def _ground_plane(pcbnew: Any, board: Any, outline: BoardOutline) -> None:
+    """The bottom ground plane (whole board; keepouts and clearances carve it)."""
     zone = pcbnew.ZONE(board)
     zone.SetLayer(pcbnew.B_Cu)
     zone.SetNet(board.FindNet(GROUND))
     zone.SetZoneName("GND plane")
     half = outline.side_mm / 2
     cx, cy = ORIGIN
-    poly = zone.Outline()
-    poly.NewOutline()
-    for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-        poly.Append(pcbnew.FromMM(cx + sx * half), pcbnew.FromMM(cy + sy * half))
-    zone.SetLocalClearance(pcbnew.FromMM(0.3))
+    corners = ((-1, -1), (1, -1), (1, 1), (-1, 1))
+    _zone_outline(pcbnew, zone, [[(cx + sx * half, cy + sy * half) for sx, sy in corners]])
+    zone.SetLocalClearance(pcbnew.FromMM(POUR_CLEARANCE_MM))
     zone.SetMinThickness(pcbnew.FromMM(0.25))
+    # wide spokes: a servo header's ground pin returns up to the stall current of its servo
     zone.SetThermalReliefGap(pcbnew.FromMM(0.4))
-    zone.SetThermalReliefSpokeWidth(pcbnew.FromMM(0.5))
+    zone.SetThermalReliefSpokeWidth(pcbnew.FromMM(0.8))
     zone.SetPadConnection(pcbnew.ZONE_CONNECTION_THERMAL)
     zone.SetIslandRemovalMode(pcbnew.ISLAND_REMOVAL_MODE_ALWAYS)
     board.Add(zone)
-    for x, y, diameter in outline.holes:  # the plane keeps clear of the mounting holes
-        keepout = pcbnew.ZONE(board)
-        keepout.SetIsRuleArea(True)
-        keepout.SetDoNotAllowCopperPour(True)
-        keepout.SetDoNotAllowTracks(False)
-        keepout.SetDoNotAllowVias(False)
-        keepout.SetDoNotAllowPads(False)
-        keepout.SetDoNotAllowFootprints(False)
-        keepout.SetLayerSet(pcbnew.LSET.AllCuMask())
-        keepout.SetZoneName(f"hole keepout {x:+g},{y:+g}")
-        outline_poly = keepout.Outline()
-        outline_poly.NewOutline()
-        hx, hy = to_kicad(x, y)
-        radius = diameter / 2 + HOLE_PLANE_CLEARANCE_MM
-        for k in range(32):
-            angle = 2 * math.pi * k / 32
-            outline_poly.Append(
-                pcbnew.FromMM(hx + radius * math.cos(angle)),
-                pcbnew.FromMM(hy + radius * math.sin(angle)),
-            )
-        board.Add(keepout)
-    pcbnew.ZONE_FILLER(board).Fill(board.Zones())
 
 
-def _box(pcbnew: Any, box: Any, grow: float = 0.0) -> tuple[float, float, float, float]:
-    x0, y0 = pcbnew.ToMM(box.GetX()), pcbnew.ToMM(box.GetY())
-    return (
-        x0 - grow,
-        y0 - grow,
-        x0 + pcbnew.ToMM(box.GetWidth()) + grow,
-        y0 + pcbnew.ToMM(box.GetHeight()) + grow,
-    )
-
-
-def _overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
-    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
-
-
-def place_references(
-    pcbnew: Any, board: Any, outline: BoardOutline, result: RouteResult
-) -> list[str]:
-    """Put each reference on the silkscreen next to its part, clear of copper and other parts.
-
-    Tries eight spots around the courtyard; a reference that fits nowhere goes to the
-    fabrication layer (assembly drawing) instead. Returns those references.
-    """
-    footprints = [fp for fp in board.GetFootprints() if not fp.GetReference().startswith("H")]
-    pads = [
-        _box(pcbnew, pad.GetBoundingBox(), 0.25)
-        for fp in board.GetFootprints()
-        for pad in fp.Pads()
-    ]
-    pads += [(v.x - 0.55, v.y - 0.55, v.x + 0.55, v.y + 0.55) for v in result.vias]
-    courts = {
-        fp.GetReference(): _box(pcbnew, fp.GetCourtyard(pcbnew.F_CrtYd).BBox())
-        for fp in board.GetFootprints()
-    }
-    silk = [
-        _box(pcbnew, item.GetBoundingBox(), 0.15)
-        for fp in board.GetFootprints()
-        for item in fp.GraphicalItems()
-        if item.GetLayer() == pcbnew.F_SilkS
-    ]
-    half = outline.side_mm / 2 - 0.8
-    holes = [(*to_kicad(x, y), d / 2 + 0.6) for x, y, d in outline.holes]
-    placed: list[tuple[float, float, float, float]] = []
-    on_fab: list[str] = []
-    for fp in sorted(footprints, key=lambda f: f.GetReference()):
-        ref = fp.Reference()
-        ref.SetTextSize(pcbnew.VECTOR2I(pcbnew.FromMM(0.8), pcbnew.FromMM(0.8)))
-        ref.SetTextThickness(pcbnew.FromMM(0.12))
-        ref.SetKeepUpright(True)
-        ref.SetTextAngleDegrees(0)
-        court = courts[fp.GetReference()]
-        cx, cy = (court[0] + court[2]) / 2, (court[1] + court[3]) / 2
-        candidates: list[tuple[float, float, float]] = [(cx, cy, 0)]  # inside big parts
-        for gap in (0.5, 0.1):
-            candidates += [
-                (cx, court[1] - gap, 0),
-                (cx, court[3] + gap, 0),
-                (court[0] - gap - 1.2, cy, 0),
-                (court[2] + gap + 1.2, cy, 0),
-                (court[0] - gap - 0.5, cy, 90),
-                (court[2] + gap + 0.5, cy, 90),
-                (court[0], court[1] - gap, 0),
-                (court[2], court[1] - gap, 0),
-                (court[0], court[3] + gap, 0),
-                (court[2], court[3] + gap, 0),
-            ]
-        for x, y, angle in candidates:
-            ref.SetTextAngleDegrees(angle)
-            ref.SetPosition(_point(pcbnew, x, y))
-            box = _box(pcbnew, ref.GetBoundingBox(), 0.1)
-            inside = all(abs(v - o) < half for v, o in zip(box, ORIGIN * 2, strict=True))
-            clear_holes = all(
-                not _overlap(box, (hx - r, hy - r, hx + r, hy + r)) for hx, hy, r in holes
-            )
-            if (
-                inside
-                and clear_holes
-                and not any(_overlap(box, p) for p in pads)
-                and not any(_overlap(box, g) for g in silk)
-                and not any(_overlap(box, t) for t in placed)
-            ):
-                placed.append(box)
-                break
-        else:
-            ref.SetLayer(pcbnew.F_Fab)
-            ref.SetTextAngleDegrees(0)
-            ref.SetPosition(_point(pcbnew, cx, cy))
-            on_fab.append(fp.GetReference())
-    return on_fab
+def _solid_supply_pads(pcbnew: Any, board: Any, circuit: Circuit) -> None:
+    """The supply connectors' ground pins join the plane solidly (no thermal relief)."""
+    connectors = {s.connector for s in circuit.electrical.supplies}
+    for fp in board.GetFootprints():
+        if fp.GetReference() in connectors:
+            for pad in fp.Pads():
+                if pad.GetNetname() == GROUND:
+                    pad.SetLocalZoneConnection(pcbnew.ZONE_CONNECTION_FULL)
 
 
 def _settings(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutline) -> None:
@@ -421,7 +433,8 @@ def build_board(path: Path, circuit: Circuit | None = None) -> RouteResult:
     pcbnew.KIID.SeedGenerator(KIID_SEED)
     _outline(pcbnew, board, outline)
     _place(pcbnew, board, circuit, outline, str(path.parent / f"{LIBRARY}.pretty"))
-    pads, holes = _router_inputs(pcbnew, board)
+    _solid_supply_pads(pcbnew, board, circuit)
+    pads, holes = _router_inputs(pcbnew, board, circuit.electrical.mounting_hole_keepout_mm / 2)
     start = time.perf_counter()
     result = route(circuit, outline, pads, holes)
     log.warning(
@@ -432,9 +445,13 @@ def build_board(path: Path, circuit: Circuit | None = None) -> RouteResult:
         ", ".join(result.failed) or "none",
     )
     _add_copper(pcbnew, board, result)
-    on_fab = place_references(pcbnew, board, outline, result)
-    log.warning("references on the fabrication layer only: %s", ", ".join(on_fab) or "none")
+    place_labels(pcbnew, board, circuit, outline)
+    on_back = place_references(pcbnew, board, outline, result)
+    log.warning("references on the bottom silkscreen: %s", ", ".join(on_back) or "none")
+    _pours(pcbnew, board, circuit)
+    _keepouts(pcbnew, board, circuit, outline)
     _ground_plane(pcbnew, board, outline)
+    pcbnew.ZONE_FILLER(board).Fill(board.Zones())
     pcbnew.SaveBoard(str(path), board)
     return result
 

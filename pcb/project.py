@@ -31,11 +31,12 @@ PCBNEW_DIRS = ("/usr/lib/python3/dist-packages", "/usr/lib/kicad/lib/python3/dis
 
 
 def project_files(project_dir: Path = PROJECT_DIR) -> dict[str, Path]:
-    """The project's main files by kind: ``pro``, ``sch``, ``pcb``."""
+    """The project's main files by kind: ``pro``, ``sch``, ``pcb``, ``dru`` (design rules)."""
     return {
         "pro": project_dir / f"{PROJECT_NAME}.kicad_pro",
         "sch": project_dir / f"{PROJECT_NAME}.kicad_sch",
         "pcb": project_dir / f"{PROJECT_NAME}.kicad_pcb",
+        "dru": project_dir / f"{PROJECT_NAME}.kicad_dru",
     }
 
 
@@ -57,12 +58,12 @@ def project_settings(circuit: Circuit) -> dict[str, object]:
         }
     ]
     assignments = []
-    for width in sorted(set(circuit.net_widths_mm.values())):
-        name = f"W{width:g}mm"
-        classes.append({**classes[0], "name": name, "track_width": width, "priority": 0})
-        for net, w in sorted(circuit.net_widths_mm.items()):
-            if w == width:
-                assignments.append({"netclass": name, "pattern": net})
+    for priority, net_class in enumerate(circuit.net_classes):
+        classes.append(
+            {**classes[0], "name": net_class.name, "track_width": net_class.width_mm,
+             "priority": priority}
+        )  # fmt: skip
+        assignments += [{"netclass": net_class.name, "pattern": net} for net in net_class.nets]
     return {
         "board": {
             "design_settings": {
@@ -79,7 +80,11 @@ def project_settings(circuit: Circuit) -> dict[str, object]:
                     "solder_mask_to_copper_clearance": 0.0,
                     "min_silk_clearance": 0.0,
                 },
-                "track_widths": [0.0, 0.25, 0.4, 0.6],
+                "track_widths": [
+                    0.0,
+                    DEFAULT_TRACK_WIDTH_MM,
+                    *sorted({c.width_mm for c in circuit.net_classes}),
+                ],
                 "via_dimensions": [
                     {"diameter": 0.0, "drill": 0.0},
                     {"diameter": 0.6, "drill": 0.3},
@@ -102,6 +107,36 @@ def project_settings(circuit: Circuit) -> dict[str, object]:
     }
 
 
+def design_rules(circuit: Circuit, *, hole_diameter_mm: float) -> str:
+    """The ``.kicad_dru`` custom rules: what ``kicad-cli pcb drc`` enforces beyond defaults.
+
+    One minimum-width rule per net class (its IPC-2221 width), a hole-to-copper clearance
+    that keeps every copper item of any net out of the mounting-hole keepout, and a
+    courtyard rule (parts may touch, never overlap).
+    """
+    electrical = circuit.electrical
+    lines = ["(version 1)"]
+    for c in circuit.net_classes:
+        lines += [
+            f'(rule "{c.name} minimum width"',
+            f"  # {c.current_a:g} A design current, {electrical.copper_oz:g} oz copper: IPC-2221 "
+            f"{c.ipc_width_mm:.2f} mm for {electrical.max_temperature_rise_c:g} C rise",
+            f"  (condition \"A.NetClass == '{c.name}'\")",
+            f"  (constraint track_width (min {c.width_mm:g}mm)))",
+        ]
+    keepout_gap = electrical.mounting_hole_keepout_mm / 2 - hole_diameter_mm / 2
+    lines += [
+        '(rule "mounting hole keepout"',
+        f"  # no copper of any net within {electrical.mounting_hole_keepout_mm:g} mm "
+        "diameter of a screw hole (M3 head and washer)",
+        "  (condition \"A.Pad_Type == 'NPTH, mechanical'\")",
+        f"  (constraint hole_clearance (min {keepout_gap:g}mm)))",
+        '(rule "courtyards"',
+        "  (constraint courtyard_clearance (min 0mm)))",
+    ]
+    return "\n".join(lines) + "\n"
+
+
 def write_schematic_side(circuit: Circuit, project_dir: Path) -> None:
     """Library, library tables, project file and schematic (everything but the board)."""
     project_dir.mkdir(parents=True, exist_ok=True)
@@ -111,6 +146,9 @@ def write_schematic_side(circuit: Circuit, project_dir: Path) -> None:
     files = project_files(project_dir)
     write_text_atomic(files["pro"], json.dumps(project_settings(circuit), indent=2) + "\n")
     write_text_atomic(files["sch"], schematic(circuit, project=PROJECT_NAME))
+    write_text_atomic(
+        files["dru"], design_rules(circuit, hole_diameter_mm=outline.hole_diameter_mm)
+    )
 
 
 def pcbnew_python_path() -> Path:

@@ -62,6 +62,21 @@ class Hole:
 
 
 @dataclass(frozen=True)
+class Region:
+    """A top-layer rectangle (KiCad mm) reserved for ``net``'s pour: other nets keep out.
+
+    Nets in ``admits`` may cross it (the tracks a guard pour surrounds).
+    """
+
+    net: str
+    x0: float
+    y0: float
+    x1: float
+    y1: float
+    admits: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class Track:
     """A straight track on one layer."""
 
@@ -106,6 +121,8 @@ class Router:
         side: board side (mm); ``corner_radius``: rounded corners (mm).
         pads, holes: the fixed copper and holes.
         rules: clearances and costs.
+        regions: top-layer pour rectangles other nets keep out of.
+        open_nets: nets allowed into every region (short ground stubs to plane vias).
     """
 
     def __init__(
@@ -117,8 +134,12 @@ class Router:
         pads: list[Pad],
         holes: list[Hole],
         rules: Rules | None = None,
+        regions: list[Region] | None = None,
+        open_nets: tuple[str, ...] = (),
     ):
         self.rules = rules or Rules()
+        self.regions = regions or []
+        self.open_nets = open_nets  # nets that may enter any region (ground-plane stubs)
         self.origin = origin
         self.side = side
         self.corner_radius = corner_radius
@@ -206,6 +227,16 @@ class Router:
             if via.net != net:
                 for layer in (TOP, BOTTOM):
                     self._mark_disc(mask[layer], via.x, via.y, via.diameter / 2 + reach)
+        if net not in self.open_nets:
+            for region in self.regions:
+                if net != region.net and net not in region.admits:
+                    edge = half_width + rules.clearance
+                    mask[TOP] |= (
+                        (self.gx > region.x0 - edge)
+                        & (self.gx < region.x1 + edge)
+                        & (self.gy > region.y0 - edge)
+                        & (self.gy < region.y1 + edge)
+                    )
         return mask
 
     def via_blocked(self, net: str) -> np.ndarray:

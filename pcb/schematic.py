@@ -1,7 +1,7 @@
 """Write the board's schematic (``.kicad_sch``) from the circuit description.
 
 Every symbol pin gets a short wire and a net label (or a no-connect flag), so the drawing is a
-readable netlist that ERC checks. Symbols are packed in rows on an A3 sheet, grouped by kind.
+readable netlist that ERC checks. Symbols are packed in rows on an A2 sheet, grouped by kind.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ STUB = 2.54
 #: Nets with power-input pins but no power-output pin need a PWR_FLAG (they come from a connector).
 POWER_FLAG_NETS = ("GND", "VIN")
 SCHEMATIC_VERSION = "20250114"
-SHEET_W, SHEET_H = 420.0, 297.0
+SHEET_W, SHEET_H = 594.0, 420.0
 _NAMESPACE = uuid.UUID("6b1f3c2e-9f57-4a8c-9a0e-3f1d2c4b5a69")
 
 n = sexpr.num
@@ -93,7 +93,7 @@ def _layout(circuit: Circuit) -> list[_Placed]:
         (p.symbol, p.reference, p.value, p) for p in circuit.parts
     ]
     items += [(POWER_FLAG, f"#FLG{i + 1}", "PWR_FLAG", None) for i in range(len(POWER_FLAG_NETS))]
-    order = {"U": 0, "Y": 1, "J": 2, "SW": 3, "C": 4, "R": 5, "D": 6, "#FLG": 7}
+    order = {"U": 0, "Y": 1, "J": 2, "SW": 3, "F": 4, "Q": 5, "C": 6, "R": 7, "D": 8, "#FLG": 9}
 
     def key(item: tuple[str, str, str, Part | None]) -> tuple[int, tuple[str, int]]:
         prefix = item[1].rstrip("0123456789")
@@ -119,7 +119,7 @@ def _layout(circuit: Circuit) -> list[_Placed]:
         x += width
         row_height = max(row_height, height)
     if y + row_height > SHEET_H:
-        raise ValueError(f"schematic needs {y + row_height:.0f} mm, more than the A3 sheet")
+        raise ValueError(f"schematic needs {y + row_height:.0f} mm, more than the A2 sheet")
     return placed
 
 
@@ -138,7 +138,7 @@ def _instance(placed: _Placed, root: str, project: str) -> list[Expr]:
             _property("Description", part.description, placed.x, placed.y, hide=True),
             _property("MPN", part.mpn, placed.x, placed.y, hide=True),
             _property("Manufacturer", part.manufacturer, placed.x, placed.y, hide=True),
-            _property("BOM line", f"thesis A.1 {part.thesis_line}", placed.x, placed.y, hide=True),
+            _property("BOM line", part.bom_line, placed.x, placed.y, hide=True),
         ]
     else:
         fields += [
@@ -269,7 +269,7 @@ def schematic(circuit: Circuit, *, project: str = "hormodular") -> str:
         [Atom("generator"), "hormodular"],
         [Atom("generator_version"), "9.0"],
         [Atom("uuid"), root],
-        [Atom("paper"), "A3"],
+        [Atom("paper"), "A2"],
         [
             Atom("title_block"),
             [Atom("title"), circuit.title],

@@ -315,6 +315,64 @@ items:
     thesis_price: "1.06"
     prices: [{min_quantity: 1, unit_price: "1.06"}]
 
+  # --- parts the generated board adds to appendix A (issue 23: protection, bulk,
+  # decoupling, series resistors). Not in the thesis: estimated 2026 single-unit
+  # distributor prices, not quotes.
+  fuse-5a-1206:
+    name: Fuse 5 A fast-acting 32 V 1206
+    manufacturer: Littelfuse
+    mpn: 0466005.NRHF
+    currency: EUR
+    price_date: "2026-12-22"
+    estimate: true
+    source: estimate of a typical single-unit distributor price (0.25-0.40 EUR), not a quote
+    prices: [{min_quantity: 1, unit_price: "0.32"}]
+  pmosfet-dmp3013sfv:
+    name: P-MOSFET -30 V 9.5 mOhm PowerDI3333-8
+    manufacturer: Diodes Inc.
+    mpn: DMP3013SFV-7
+    currency: EUR
+    price_date: "2026-12-22"
+    estimate: true
+    source: estimate of a typical single-unit distributor price (0.35-0.60 EUR), not a quote
+    prices: [{min_quantity: 1, unit_price: "0.45"}]
+  capacitor-220u-elec:
+    name: Aluminium electrolytic capacitor 220 uF 16 V low-ESR 6.3 x 7.7 mm SMD
+    manufacturer: Panasonic
+    mpn: EEE-FK1C221P
+    currency: EUR
+    price_date: "2026-12-22"
+    estimate: true
+    source: estimate of a typical single-unit distributor price (0.25-0.45 EUR), not a quote
+    prices: [{min_quantity: 1, unit_price: "0.35"}]
+  capacitor-100n-0402:
+    name: Ceramic capacitor 0.1 uF 16 V X7R 0402
+    manufacturer: KEMET
+    mpn: C0402C104K4RACTU
+    currency: EUR
+    price_date: "2026-12-22"
+    estimate: true
+    source: estimate of a typical single-unit distributor price (0.01-0.05 EUR), not a quote
+    prices: [{min_quantity: 1, unit_price: "0.03"}]
+  tantalum-10u-16v-1206:
+    name: Tantalum capacitor 10 uF 16 V 1206 (EIA 3216-18)
+    manufacturer: KEMET
+    mpn: T491A106K016AT
+    currency: EUR
+    price_date: "2026-12-22"
+    estimate: true
+    source: estimate of a typical single-unit distributor price (0.15-0.35 EUR), not a quote
+    prices: [{min_quantity: 1, unit_price: "0.25"}]
+  resistor-270r-0603:
+    name: Resistor 270 Ohm 1/10 W 1 % 0603
+    manufacturer: Vishay Dale
+    mpn: CRCW0603270RFKEA
+    currency: EUR
+    price_date: "2026-12-22"
+    estimate: true
+    source: estimate of a typical single-unit distributor price (0.01-0.05 EUR), not a quote
+    prices: [{min_quantity: 1, unit_price: "0.03"}]
+
   # --- other components, one set per robot (appendix A 1.3) ---------------------
   usb-serial-cable:
     name: USB-to-serial converter cable (FTDI FT232RL, 5 V TTL)
