@@ -21,6 +21,8 @@ from hormodular.pcb.errors import PcbError
 from hormodular.pcb.library import check_pins, write_project_library
 from hormodular.pcb.outline import board_outline
 from hormodular.pcb.schematic import schematic, stable_uuid
+from hormodular.pcb.silkscreen import TEXT_HEIGHT_MM as SILK_TEXT_HEIGHT_MM
+from hormodular.pcb.silkscreen import TEXT_STROKE_MM as SILK_TEXT_STROKE_MM
 
 log = logging.getLogger("hormodular.pcb")
 
@@ -111,8 +113,8 @@ def design_rules(circuit: Circuit, *, hole_diameter_mm: float) -> str:
     """The ``.kicad_dru`` custom rules: what ``kicad-cli pcb drc`` enforces beyond defaults.
 
     One minimum-width rule per net class (its IPC-2221 width), a hole-to-copper clearance
-    that keeps every copper item of any net out of the mounting-hole keepout, and a
-    courtyard rule (parts may touch, never overlap).
+    that keeps every copper item of any net out of the mounting-hole keepout, a courtyard
+    rule (parts may touch, never overlap) and the silkscreen text size.
     """
     electrical = circuit.electrical
     lines = ["(version 1)"]
@@ -134,6 +136,14 @@ def design_rules(circuit: Circuit, *, hole_diameter_mm: float) -> str:
         '(rule "courtyards"',
         "  (constraint courtyard_clearance (min 0mm)))",
     ]
+    for layer in ("F.Silkscreen", "B.Silkscreen"):
+        lines += [
+            f'(rule "{layer} text size"',
+            "  # the common fab minimum for legible silkscreen",
+            f'  (layer "{layer}")',
+            f"  (constraint text_height (min {SILK_TEXT_HEIGHT_MM:g}mm))",
+            f"  (constraint text_thickness (min {SILK_TEXT_STROKE_MM:g}mm)))",
+        ]
     return "\n".join(lines) + "\n"
 
 

@@ -47,7 +47,7 @@ pours:
   - {net: VSERVO_B, layer: F.Cu, name: servo supply B, admits: [LED_PWR_B],
      rects: [[13.05, -10.6, 20.4, 9.3], [20.4, -9.6, 25.3, 9.3]]}
   - {net: GND, layer: F.Cu, name: crystal guard, admits: [XTAL1, XTAL2],
-     rects: [[-13.4, -5.0, -7.15, 3.0]]}
+     rects: [[-13.4, -7.0, -8.4, 3.6], [-8.4, -5.0, -7.15, 3.0]]}
 # Free silkscreen texts (board mm, rotation): what goes into each power input.
 silk:
   - {text: "A 4.8-6V", at: [-13.5, -20.1, 0]}
@@ -113,7 +113,7 @@ parts:
     manufacturer: TXC
     thesis_line: "1.2.12"
     description: 16.000 MHz crystal, 30 ppm, 5.0 x 3.2 mm
-    at: [-9.3, -1.9, 90]
+    at: [-9.3, -1.3, 90]
     pins: {"1": XTAL2, "2": XTAL1}
   C1:
     symbol: Device:C
@@ -123,7 +123,7 @@ parts:
     manufacturer: KEMET
     thesis_line: "1.2.10"
     description: crystal load capacitor, 50 V C0G 0603
-    at: [-9.6, 2.1, 0]
+    at: [-9.6, 2.7, 0]
     pins: {"1": GND, "2": XTAL1}
   C2:
     symbol: Device:C
@@ -133,7 +133,7 @@ parts:
     manufacturer: KEMET
     thesis_line: "1.2.10"
     description: crystal load capacitor, 50 V C0G 0603
-    at: [-12.3, -3.75, 90]
+    at: [-9, -6, 90]
     pins: {"1": GND, "2": XTAL2}
   C3:
     symbol: Device:C
@@ -363,7 +363,7 @@ parts:
     manufacturer: Vishay
     thesis_line: ""   # not in appendix A
     description: servo 1 signal series resistor (limits the current into a shorted or unpowered servo), 1/10 W 1% 0603
-    at: [-9, -6.65, 90]
+    at: [-7.4, -6.65, 90]
     pins: {"1": SERVO1_HDR, "2": SERVO1}
   R11:
     symbol: Device:R

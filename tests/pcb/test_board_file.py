@@ -85,12 +85,19 @@ def test_routing_on_top_with_a_bottom_ground_plane(board):
     segments = sexpr.find_all(board, "segment")
     top = [s for s in segments if sexpr.find(s, "layer")[1] == "F.Cu"]
     bottom = [s for s in segments if sexpr.find(s, "layer")[1] == "B.Cu"]
-    assert len(top) > 5 * len(bottom)  # the bottom carries only short jumpers
+
+    def length(segment) -> float:
+        return math.dist(_xy(segment, "start"), _xy(segment, "end"))
+
+    # the bottom carries only short jumpers (the plane's coverage: test_design_review)
+    assert sum(map(length, bottom)) < 0.25 * sum(map(length, top))
+    assert max(map(length, bottom)) < 10.0
     zones = sexpr.find_all(board, "zone")
     planes = [
         z for z in zones if sexpr.find(z, "net_name") and sexpr.find(z, "net_name")[1] == "GND"
     ]
-    assert len(planes) == 1 and sexpr.find(planes[0], "layer")[1] == "B.Cu"
+    planes = [z for z in planes if sexpr.find(z, "layer") and sexpr.find(z, "layer")[1] == "B.Cu"]
+    assert len(planes) == 1  # (the top has a small ground guard around the crystal)
     assert sexpr.find(planes[0], "filled_polygon") is not None  # filled for DRC and Gerbers
     widths = {float(sexpr.find(s, "width")[1]) for s in segments}
     assert min(widths) >= 0.25
@@ -115,7 +122,8 @@ def test_every_part_carries_value_footprint_mpn_and_bom_line(board):
         assert fields["Value"] == part.value
         assert fields["Footprint"] == f"hormodular:{part.footprint_name}"
         assert fields["MPN"] == part.mpn
-        assert fields["BOM line"] == f"thesis A.1 {part.thesis_line}"
+        line = f"thesis A.1 {part.thesis_line}" if part.thesis_line else "added (not in the thesis)"
+        assert fields["BOM line"] == line
         board_fields, lib_id = footprints[part.reference]
         assert lib_id == fields["Footprint"]
         assert board_fields["MPN"] == part.mpn and board_fields["Value"] == part.value

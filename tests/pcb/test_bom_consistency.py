@@ -24,4 +24,4 @@ def test_every_board_line_is_priced_by_the_catalog():
 
 def test_header_pins_fit_the_strips_the_catalog_buys():
     pins = sum(line.pins * line.quantity for line in board_bom())
-    assert pins == 38  # 8 servo x 3 + FTDI 6 + I2C 4 + Bluetooth 4: two 36-pin strips
+    assert pins == 40  # 8 servo x 3 + FTDI 6 + I2C 4 + Bluetooth 6: two 36-pin strips

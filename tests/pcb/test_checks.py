@@ -68,8 +68,8 @@ def test_drill_file_has_the_four_mounting_holes(board_export):
 def test_plated_drill_count_is_through_hole_pins_plus_vias(board_export, board_file_vias):
     holes = _excellon_holes(_file(board_export, r"-PTH\.drl$").read_text())
     # through-hole pins counted from the parts: 2 power connectors x 2, 8 servo headers x 3,
-    # FTDI 6, Bluetooth 4, I2C 4, ICSP 6, slide switch 3 pins + 2 mounting lugs
-    tht = 2 * 2 + 8 * 3 + 6 + 4 + 4 + 6 + 3 + 2
+    # FTDI 6, Bluetooth 6, I2C 4, ICSP 6, slide switch 3 pins + 2 mounting lugs
+    tht = 2 * 2 + 8 * 3 + 6 + 6 + 4 + 6 + 3 + 2
     assert len(holes) == tht + board_file_vias
 
 

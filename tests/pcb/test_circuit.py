@@ -63,11 +63,46 @@ def test_split_servo_supply():
     assert ("U2", "1") in nets["VIN"]
     switch = circuit.part("SW3")
     assert "VSERVO_A" in switch.pins.values() and "VIN" in switch.pins.values()
-    # one capacitor beside each servo header: 1 uF between that supply and ground
+    # one ceramic per header pair plus a bulk electrolytic (220-470 uF) on each supply
     for supply, members in (("VSERVO_A", supply_a), ("VSERVO_B", supply_b)):
         caps = [r for r in members if circuit.part(r).value == "1uF"]
-        assert len(caps) == 4, supply
+        assert len(caps) == 2, supply
         assert all(set(circuit.part(c).pins.values()) == {supply, "GND"} for c in caps)
+        bulk = [r for r in members if circuit.part(r).value.endswith("uF")
+                and 220 <= float(circuit.part(r).value[:-2]) <= 470]  # fmt: skip
+        assert len(bulk) == 1 and "low-ESR" in circuit.part(bulk[0]).description
+
+
+def test_each_supply_input_is_fused_and_reverse_protected():
+    circuit = load_circuit()
+    nets = circuit.nets()
+    for connector, supply in (("J1", "VSERVO_A"), ("J2", "VSERVO_B")):
+        inlet = circuit.part(connector).pins["1"]
+        (fuse,) = [r for r, _ in nets[inlet] if r != connector]
+        assert fuse.startswith("F")
+        fused = next(n for n in circuit.part(fuse).pins.values() if n != inlet)
+        (fet,) = [r for r, _ in nets[fused] if r != fuse]
+        pins = circuit.part(fet).pins
+        # P-MOSFET: drain on the input, source on the servo supply, gate to ground, so a
+        # reversed battery leaves it off (its body diode blocks)
+        assert "P-MOSFET" in circuit.part(fet).description
+        assert pins["5"] == fused and {pins[s] for s in ("1", "2", "3")} == {supply}
+        assert pins["4"] == "GND"
+
+
+def test_design_current_from_the_servo_class():
+    electrical = load_circuit().electrical
+    assert electrical.servo_class == "futaba3003s"
+    for supply in electrical.supplies:
+        assert supply.servos == 4  # thesis: connector A feeds servos 1-4, B servos 5-8
+        assert supply.current_a == pytest.approx(4 * electrical.stall_current_a)
+    assert electrical.input_voltage_v == (4.8, 6.0)  # the S3003's rated range
+
+
+# Where this board departs from appendix A on purpose (MPN -> our quantity): R9 in series
+# with the Bluetooth TX; C3-C5 moved to 0402 to sit within 2 mm of their pins; one 1 uF
+# per header pair (next to the new bulk capacitors); C7 replaced by a 16 V part.
+DEVIATIONS = {"RR0816P-102-D": 6, "C0603C104K3RACTU": 1, "C0603C105Z8VACTU": 4, "F931A106MAA": 1}
 
 
 def test_bom_quantities_follow_thesis_appendix_a():
@@ -90,17 +125,18 @@ def test_bom_quantities_follow_thesis_appendix_a():
     quantities: dict[str, int] = {}
     for line in board_bom():
         quantities[line.mpn] = quantities.get(line.mpn, 0) + line.quantity
-    for mpn, quantity in expected.items():
+    for mpn, quantity in {**expected, **DEVIATIONS}.items():
         assert quantities[mpn] == quantity, mpn
     assert quantities["MIC5205-5.0YM5-TR"] == 1  # appendix: MIC5205-5.0YM5 TR
 
 
 def test_every_part_has_value_footprint_mpn_and_bom_line():
     for line in board_bom():
-        assert line.value and line.footprint and line.mpn and line.thesis_line.startswith("1.2.")
+        assert line.value and line.footprint and line.mpn
+        assert line.thesis_line.startswith("1.2.") or line.thesis_line == ""  # "" = added
         assert line.quantity == len(line.reference.split(","))
     headers = sum(line.pins * line.quantity for line in board_bom())
-    assert headers == 8 * 3 + 6 + 4 + 4  # servo, FTDI, I2C, Bluetooth pins from strips
+    assert headers == 8 * 3 + 6 + 4 + 6  # servo, FTDI, I2C, Bluetooth pins from strips
 
 
 def test_every_symbol_pin_has_a_net():
