@@ -45,3 +45,11 @@ def test_build_and_drill_examples_match_the_export(board_export):
     drill = next(f.path for f in board_export.files if f.path.name.endswith("NPTH.drl"))
     text = [line for line in drill.read_text().splitlines() if not line.startswith(";")]
     assert text == blocks["grep -v '^;' build/pcb/gerbers/hormodular-NPTH.drl"]
+
+
+def test_python_examples_run(capsys):
+    for block in re.findall(r"```python\n(.*?)```", DOC.read_text(), re.S):
+        exec(compile(block, str(DOC), "exec"), {})
+    out = capsys.readouterr().out
+    # the design review's figures: 4 A per supply, 1.4 mm servo tracks at 18.5 C rise
+    assert "A J1 4 4.0" in out and "Servo_A 1.4 18.5" in out
