@@ -90,8 +90,22 @@ def _touches(track, pad) -> bool:
     )
 
 
+def _chains(tracks) -> int:
+    """How many separate paths the tracks form (tracks sharing an end are one path)."""
+    groups: list[set] = []
+    for track in tracks:
+        ends = {(track.GetStart().x, track.GetStart().y), (track.GetEnd().x, track.GetEnd().y)}
+        joined = [g for g in groups if g & ends]
+        for g in joined:
+            groups.remove(g)
+            ends |= g
+        groups.append(ends)
+    return len(groups)
+
+
 def check_supply_copper(board) -> list[str]:
-    """Supply nets: tracks at least the IPC-2221 width, every pad in a pour or on a wide track."""
+    """Supply nets: tracks >= the IPC-2221 width; pads in a pour or on a wide track (passives
+    only as stubs: a single track)."""
     widths = _supply_widths()
     problems = []
     tracks = [t for t in board.GetTracks() if t.GetClass() == "PCB_TRACK"]
@@ -103,8 +117,15 @@ def check_supply_copper(board) -> list[str]:
         for pad in fp.Pads():
             if pad.GetNetname() not in widths or _pad_in_own_pour(board, pad):
                 continue
-            if not any(t.GetNetname() == pad.GetNetname() and _touches(t, pad) for t in tracks):
-                problems.append(f"{fp.GetReference()}.{pad.GetNumber()} neither poured nor tracked")
+            touching = [
+                t for t in tracks if t.GetNetname() == pad.GetNetname() and _touches(t, pad)
+            ]
+            name = f"{fp.GetReference()}.{pad.GetNumber()}"
+            if not touching:
+                problems.append(f"{name} neither poured nor tracked")
+            elif fp.GetReference()[0] in "RCD" and _chains(touching) > 1:
+                # a passive on the trunk would carry the servo current through its small pad
+                problems.append(f"{name} is on the trunk ({_chains(touching)} paths), not a stub")
     return problems
 
 
@@ -319,6 +340,17 @@ def _break_supply(board) -> None:
     _find_track(board, "VSERVO_A").SetWidth(pcbnew.FromMM(0.6))
 
 
+def _break_supply_through_passive(board) -> None:
+    pad = board.FindFootprintByReference("C11").FindPadByNumber("1")
+    track = pcbnew.PCB_TRACK(board)
+    track.SetStart(pad.GetPosition())
+    track.SetEnd(pad.GetPosition() + pcbnew.VECTOR2I(0, pcbnew.FromMM(3)))
+    track.SetWidth(pcbnew.FromMM(1.4))
+    track.SetLayer(pcbnew.F_Cu)
+    track.SetNet(board.FindNet("VSERVO_B"))
+    board.Add(track)
+
+
 def _break_keepout(board) -> None:
     hole = _hole_at(board, -15, -15)
     via = pcbnew.PCB_VIA(board)
@@ -380,6 +412,13 @@ def test_check_reports_a_broken_copy(board_copy, check):
     pcbnew.SaveBoard(str(path), board)
     problems = check(_load(path))  # re-read: the check sees what the file holds
     assert any(p.startswith(expected) for p in problems), problems
+
+
+def test_supply_check_reports_current_through_a_passive(board_copy):
+    board, path = board_copy
+    _break_supply_through_passive(board)
+    pcbnew.SaveBoard(str(path), board)
+    assert "C11.1 is on the trunk (2 paths), not a stub" in check_supply_copper(_load(path))
 
 
 @pytest.mark.slow
