@@ -111,21 +111,21 @@ def place_labels(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutlin
 
 
 def _candidates(court: Box) -> list[tuple[float, float, float]]:
+    """Text centres (and angles) around a courtyard, nearest first."""
     cx, cy = (court[0] + court[2]) / 2, (court[1] + court[3]) / 2
     spots: list[tuple[float, float, float]] = [(cx, cy, 0)]  # inside big parts
-    for gap in (0.6, 0.15):
-        spots += [
-            (cx, court[1] - gap - 0.1, 0),
-            (cx, court[3] + gap + 0.1, 0),
-            (court[0] - gap - 1.4, cy, 0),
-            (court[2] + gap + 1.4, cy, 0),
-            (court[0] - gap - 0.6, cy, 90),
-            (court[2] + gap + 0.6, cy, 90),
-            (court[0], court[1] - gap - 0.1, 0),
-            (court[2], court[1] - gap - 0.1, 0),
-            (court[0], court[3] + gap + 0.1, 0),
-            (court[2], court[3] + gap + 0.1, 0),
-        ]
+    for gap in (0.15, 0.6, 1.1):
+        for along in (0.0, -0.5, 0.5, -1.0, 1.0):
+            x = cx + along * (court[2] - court[0]) / 2
+            y = cy + along * (court[3] - court[1]) / 2
+            spots += [
+                (x, court[1] - gap - 0.6, 0),
+                (x, court[3] + gap + 0.6, 0),
+                (court[0] - gap - 0.6, y, 90),
+                (court[2] + gap + 0.6, y, 90),
+                (court[0] - gap - 1.4, y, 0),
+                (court[2] + gap + 1.4, y, 0),
+            ]
     return spots
 
 
