@@ -5,7 +5,7 @@ writes the KiCad project in ``pcb/project/`` (schematic, routed board, project l
 ``hormodular pcb build`` checks it (ERC, DRC) and exports the manufacturing files.
 """
 
-from hormodular.pcb.circuit import Circuit, Part, load_circuit
+from hormodular.pcb.circuit import Circuit, Electrical, NetClass, Part, Pour, Supply, load_circuit
 from hormodular.pcb.errors import PcbError
 from hormodular.pcb.outline import BoardOutline, board_outline
 from hormodular.pcb.parts import BoardPart, board_bom
@@ -14,8 +14,12 @@ __all__ = [
     "BoardOutline",
     "BoardPart",
     "Circuit",
+    "Electrical",
+    "NetClass",
     "Part",
     "PcbError",
+    "Pour",
+    "Supply",
     "board_bom",
     "board_outline",
     "load_circuit",

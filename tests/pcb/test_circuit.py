@@ -160,3 +160,32 @@ def test_sexpr_round_trip():
     assert sexpr.find(expr, "name")[1] == 'a "q"'
     with pytest.raises(ValueError):
         sexpr.parse("(a (b)")
+
+
+def _circuit_file(tmp_path, edit):
+    """A copy of the board description with ``edit`` applied to its text."""
+    from hormodular.pcb.circuit import CIRCUIT_FILE
+
+    text = edit(CIRCUIT_FILE.read_text(encoding="utf-8"))
+    path = tmp_path / "board.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda t: t.replace("  Servo_A: {supply: A}", "  Servo_A: {supply: C}"),
+         "net_classes.Servo_A: unknown supply 'C'"),
+        (lambda t: t.replace("    stall_current_a: 1.0", "    stall_current_a: -1"),
+         "electrical.servo: stall_current_a must be > 0"),
+        (lambda t: t.replace("F.Cu, name: servo supply A", "In1.Cu, name: servo supply A"),
+         "pours[0]: layer must be one of"),
+    ],
+)  # fmt: skip
+def test_bad_electrical_intent_names_the_field(tmp_path, edit, message):
+    from hormodular.pcb import PcbError
+
+    with pytest.raises(PcbError) as error:
+        load_circuit(_circuit_file(tmp_path, edit))
+    assert message in str(error.value) and "board.yaml" in str(error.value)
