@@ -61,3 +61,14 @@ def test_fab_check_example_runs(board_export, capsys):
     )
     exec(compile(code, str(DOC), "exec"), {})
     assert capsys.readouterr().out.startswith("fab check (gerbonara): ok;")
+
+
+def test_python_examples_run(capsys):
+    """Every Python example that needs no build output (the fab check has its own test)."""
+    for block in re.findall(r"```python\n(.*?)```", DOC.read_text(), re.S):
+        if "check_fab" in block:
+            continue
+        exec(compile(block, str(DOC), "exec"), {})
+    out = capsys.readouterr().out
+    # the design review's figures: 4 A per supply, 1.4 mm servo tracks at 18.5 C rise
+    assert "A J1 4 4.0" in out and "Servo_A 1.4 18.5" in out
