@@ -21,7 +21,7 @@ from shapely.ops import unary_union
 
 from hormodular.pcb.circuit import NO_CONNECT, Circuit, Part, Pour, load_circuit
 from hormodular.pcb.library import LIBRARY, MOUNTING_HOLE, library_symbol, symbol_pins
-from hormodular.pcb.outline import BoardOutline, board_outline
+from hormodular.pcb.outline import COPPER_EDGE_CLEARANCE_MM, BoardOutline, board_outline
 from hormodular.pcb.router import BOTTOM, TOP, Hole, Pad, Region, Router, RouteResult, Rules
 from hormodular.pcb.schematic import stable_uuid
 from hormodular.pcb.silkscreen import place_labels, place_references
@@ -379,16 +379,26 @@ def _keepouts(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutline) 
         board.Add(keepout)
 
 
+def _inset_outline_ring(outline: BoardOutline, inset_mm: float) -> list[tuple[float, float]]:
+    """The board's rounded square shrunk by ``inset_mm`` (KiCad coordinates, open ring).
+
+    The plane's own outline keeps it off the edge: the zone filler run from a script has no
+    DRC engine loaded, so it ignores the board's copper-to-edge clearance.
+    """
+    half = outline.side_mm / 2
+    radius = outline.corner_radius_mm
+    square = box(-half, -half, half, half).buffer(-radius).buffer(radius - inset_mm, quad_segs=8)
+    cx, cy = ORIGIN
+    return [(cx + x, cy + y) for x, y in list(square.exterior.coords)[:-1]]
+
+
 def _ground_plane(pcbnew: Any, board: Any, outline: BoardOutline) -> None:
     """The bottom ground plane (whole board; keepouts and clearances carve it)."""
     zone = pcbnew.ZONE(board)
     zone.SetLayer(pcbnew.B_Cu)
     zone.SetNet(board.FindNet(GROUND))
     zone.SetZoneName("GND plane")
-    half = outline.side_mm / 2
-    cx, cy = ORIGIN
-    corners = ((-1, -1), (1, -1), (1, 1), (-1, 1))
-    _zone_outline(pcbnew, zone, [[(cx + sx * half, cy + sy * half) for sx, sy in corners]])
+    _zone_outline(pcbnew, zone, [_inset_outline_ring(outline, COPPER_EDGE_CLEARANCE_MM)])
     zone.SetLocalClearance(pcbnew.FromMM(POUR_CLEARANCE_MM))
     zone.SetMinThickness(pcbnew.FromMM(0.25))
     # wide spokes: a servo header's ground pin returns up to the stall current of its servo
@@ -420,6 +430,7 @@ def _settings(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutline) 
     # drill/place origin at the board centre: drill and position files use the board frame
     ds.SetAuxOrigin(_point(pcbnew, *ORIGIN))
     ds.SetGridOrigin(_point(pcbnew, *ORIGIN))
+    ds.m_CopperEdgeClearance = pcbnew.FromMM(COPPER_EDGE_CLEARANCE_MM)
 
 
 def build_board(path: Path, circuit: Circuit | None = None) -> RouteResult:

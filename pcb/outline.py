@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: Copper keeps this far from the board edge (pours included); fab houses ask for 0.2-0.3 mm.
+COPPER_EDGE_CLEARANCE_MM = 0.3
+
 #: Name of the board in the CAD PCB catalogue.
 CAD_PCB_NAME = "skymega"
 

@@ -19,7 +19,7 @@ from hormodular.fileio import write_text_atomic
 from hormodular.pcb.circuit import DEFAULT_TRACK_WIDTH_MM, Circuit, load_circuit
 from hormodular.pcb.errors import PcbError
 from hormodular.pcb.library import check_pins, write_project_library
-from hormodular.pcb.outline import board_outline
+from hormodular.pcb.outline import COPPER_EDGE_CLEARANCE_MM, board_outline
 from hormodular.pcb.schematic import schematic, stable_uuid
 from hormodular.pcb.silkscreen import TEXT_HEIGHT_MM as SILK_TEXT_HEIGHT_MM
 from hormodular.pcb.silkscreen import TEXT_STROKE_MM as SILK_TEXT_STROKE_MM
@@ -78,7 +78,7 @@ def project_settings(circuit: Circuit) -> dict[str, object]:
                     "min_through_hole_diameter": 0.3,
                     "min_hole_clearance": 0.25,
                     "min_hole_to_hole": 0.25,
-                    "min_copper_edge_clearance": 0.3,
+                    "min_copper_edge_clearance": COPPER_EDGE_CLEARANCE_MM,
                     "solder_mask_to_copper_clearance": 0.0,
                     "min_silk_clearance": 0.0,
                 },

@@ -77,8 +77,9 @@ def test_fab_package_passes_the_independent_check(board_export, board, netlist, 
     report = _check(_fab(board_export), board, netlist)
     assert report.ok, "\n".join(report.problems)
     # counted from the parts: 2 power connectors x 2, 8 servo headers x 3, FTDI 6,
-    # Bluetooth 4, I2C 4, ICSP 6, slide switch 3 pins + 2 mounting lugs; plus the vias
-    assert report.counts["plated hits"] == 2 * 2 + 8 * 3 + 6 + 4 + 4 + 6 + 3 + 2 + board_file_vias
+    # Bluetooth 6 (HC-05/06 carrier order), I2C 4, ICSP 6, slide switch 3 pins + 2 mounting
+    # lugs; plus the vias
+    assert report.counts["plated hits"] == 2 * 2 + 8 * 3 + 6 + 6 + 4 + 6 + 3 + 2 + board_file_vias
     assert report.counts["non-plated hits"] == len(load_pcb("skymega").holes)
     assert report.counts["IPC pads"] == len(netlist.pins)
     assert report.counts["IPC nets"] == len(netlist.nets)
@@ -158,11 +159,6 @@ def test_pictures_drawn_from_the_gerbers(board_export):
         assert png.read_bytes().startswith(b"\x89PNG")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the committed board's bottom ground plane is filled up to the outline "
-    "(0 mm copper-to-edge); the board layout (issue 23) owns the fix",
-)
 def test_copper_keeps_clear_of_the_board_edge(board_export):
     assert not board_export.fab.warnings
     assert board_export.fab.edge_clearance_mm >= 0.2
