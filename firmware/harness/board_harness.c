@@ -76,17 +76,35 @@ typedef struct {
   int master_fd;
   int slave_fd; /* kept open so output is buffered before a client connects */
   char name[128];
+  const char* prefix; /* "" for the master, "slave:" for the slave board */
   int xon;
   uint64_t next_rx_cycle;
   uint64_t cycles_per_byte;
   uint8_t out[OUT_BUFFER];
   size_t out_len;
   avr_irq_t* input;
+  int registers_reported;
 } uart_bridge_t;
+
+/* I/O addresses (data space) of the ATmega328P registers the harness reports. */
+#define REG_UCSR0A 0xC0
+#define REG_UCSR0B 0xC1
+#define REG_UCSR0C 0xC2
+#define REG_UBRR0L 0xC4
+#define REG_UBRR0H 0xC5
+#define REG_WDTCSR 0x60
+
+/* The line settings the firmware programmed, read from the chip's registers when it
+ * sends its first byte: {"t_us", "registers": {"UBRR0", "UCSR0A", ...}}. */
+static void report_registers(avr_t* avr, const char* prefix);
 
 static void uart_output_hook(struct avr_irq_t* irq, uint32_t value, void* param) {
   (void)irq;
   uart_bridge_t* b = (uart_bridge_t*)param;
+  if (!b->registers_reported) {
+    b->registers_reported = 1;
+    report_registers(b->avr, b->prefix);
+  }
   if (b->out_len < OUT_BUFFER) {
     b->out[b->out_len++] = (uint8_t)value;
   }
@@ -104,9 +122,10 @@ static void uart_xoff_hook(struct avr_irq_t* irq, uint32_t value, void* param) {
   ((uart_bridge_t*)param)->xon = 0;
 }
 
-static int uart_bridge_init(uart_bridge_t* b, avr_t* avr) {
+static int uart_bridge_init(uart_bridge_t* b, avr_t* avr, const char* prefix) {
   memset(b, 0, sizeof(*b));
   b->avr = avr;
+  b->prefix = prefix;
   b->xon = 1;
   b->cycles_per_byte = (uint64_t)avr->frequency * BITS_PER_BYTE / BAUD;
   if (openpty(&b->master_fd, &b->slave_fd, b->name, NULL, NULL) < 0) {
@@ -209,6 +228,16 @@ static void watch_pins(avr_t* avr, pin_watch_t* watches, const char* prefix) {
     snprintf(w->name, sizeof(w->name), "%s%s", prefix, w->is_led ? "13" : kServoPinNames[i]);
     avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(port), bit), pin_hook, w);
   }
+}
+
+static void report_registers(avr_t* avr, const char* prefix) {
+  const uint8_t* d = avr->data;
+  fprintf(g_events,
+          "{\"t_us\": %llu, \"board\": \"%s\", \"registers\": {\"UBRR0\": %u, "
+          "\"UCSR0A\": %u, \"UCSR0B\": %u, \"UCSR0C\": %u, \"WDTCSR\": %u}}\n",
+          (unsigned long long)cycles_to_us(avr, avr->cycle), prefix[0] ? "slave" : "master",
+          (unsigned)(d[REG_UBRR0L] | (d[REG_UBRR0H] << 8)), d[REG_UCSR0A], d[REG_UCSR0B],
+          d[REG_UCSR0C], d[REG_WDTCSR]);
 }
 
 /* ---- I2C ------------------------------------------------------------------------ */
@@ -510,10 +539,10 @@ int main(int argc, char** argv) {
   static uart_bridge_t master_uart, slave_uart;
   static pin_watch_t master_pins[SERVO_COUNT + 1], slave_pins[SERVO_COUNT + 1];
   static i2c_bus_t bus;
-  if (uart_bridge_init(&master_uart, master) != 0) {
+  if (uart_bridge_init(&master_uart, master, "") != 0) {
     return 1;
   }
-  if (slave && uart_bridge_init(&slave_uart, slave) != 0) {
+  if (slave && uart_bridge_init(&slave_uart, slave, "slave:") != 0) {
     return 1;
   }
   watch_pins(master, master_pins, "");

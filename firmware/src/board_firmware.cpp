@@ -14,6 +14,7 @@
 namespace {
 
 const uint32_t kBaud = 57600;
+const uint16_t kUbrr = 34;  // with U2X: 16 MHz / (8 * 35) = 57,143 baud (-0.79 %)
 const uint8_t kLedPin = 13;
 const uint16_t kOscillatorPeriodMs = 20;  // autonomous joints follow the 50 Hz servo frame
 const uint32_t kI2cTimeoutUs = 3000;      // a missing slave must never hang the master
@@ -144,6 +145,10 @@ void setup() {
   Wire.setWireTimeout(kI2cTimeoutUs, true);
 #endif
   Serial.begin(kBaud);
+  // The Arduino core turns U2X off for 57600 baud at 16 MHz (UBRR0 = 16: 58,824 baud,
+  // +2.12 %, beyond the datasheet's +-2 %); U2X with UBRR0 = 34 is 57,143 baud, -0.79 %.
+  UCSR0A = _BV(U2X0);
+  UBRR0 = kUbrr;
   load_saved_config(millis());
   update_servos();
   g_board.banner();

@@ -40,7 +40,7 @@ class FlashLines : public hm::LineSource {
 class UartText : public hm::TextOutput {
  public:
   UartText() {
-    UBRR0 = 16;  // 57600 baud at 16 MHz with U2X
+    UBRR0 = 34;  // with U2X: 16 MHz / (8 * 35) = 57,143 baud, 57600 -0.79 %
     UCSR0A = _BV(U2X0);
     UCSR0B = _BV(TXEN0);
     UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);

@@ -499,3 +499,17 @@ def test_emulate_two_boards_reports_both_ports(firmware_images, tmp_path):
     finally:
         process.terminate()
         process.wait(timeout=5)
+
+
+def test_uart_runs_57600_baud_within_one_percent_with_u2x(board):
+    # Datasheet (ATmega328P, 20.3.1): U2X0=1 gives baud = f / (8 (UBRR0 + 1)), else f / 16.
+    # 57600 at 16 MHz: UBRR0 = 34 with U2X0 is -0.79 %; UBRR0 = 16 without it +2.12 %.
+    wait_for(lambda: any("registers" in e for e in board.events()), timeout_s=5)
+    (registers,) = [e["registers"] for e in board.events() if "registers" in e]
+    u2x = bool(registers["UCSR0A"] & 0x02)
+    divisor = 8 if u2x else 16
+    baud = 16_000_000 / (divisor * (registers["UBRR0"] + 1))
+    assert (registers["UBRR0"], u2x) == (34, True), registers
+    assert abs(baud / 57600 - 1) < 0.01, baud
+    assert registers["UCSR0B"] & 0x18 == 0x18  # receiver and transmitter on
+    assert registers["UCSR0C"] & 0x06 == 0x06  # 8 data bits
