@@ -19,3 +19,7 @@ class FirmwareSizeError(FirmwareError):
 
 class SerialLinkError(FirmwareError):
     """The board did not answer as the protocol requires (no banner, bad reply...)."""
+
+
+class BoardResetError(SerialLinkError):
+    """The board printed its banner again during a session: it reset (the cause named)."""

@@ -7,13 +7,18 @@ test vectors (``firmware/data/protocol-vectors.txt``).
 
 from __future__ import annotations
 
+import binascii
 import math
 import struct
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from cobs import cobs
+
 from hormodular.firmware.errors import SerialLinkError
 
+PROTOCOL_VERSION = 2
+LEGACY_PROTOCOL_VERSION = 1
 BAUD = 57600
 BITS_PER_BYTE = 10  # 8N1: start + 8 data + stop
 JOINTS_PER_BOARD = 8
@@ -36,7 +41,34 @@ OSCILLATOR = 0x55
 FREQUENCY = 0x56
 AUTONOMOUS = 0x57
 SAVE = 0x58
+PHASE = 0x59
+SELECT_PROTOCOL = 0x5A
+LINK_TIMEOUT = 0x5B
 TOGGLE_LED = 0x5F
+
+DELIMITER = b"\x00"
+#: Confirmation the board wants after the argument of commands that write EEPROM or
+#: start motion (0x57, 0x58, 0x5A): line noise cannot produce it and a CRC together.
+CONFIRM = b"HMOK"
+#: Host-link timeout actions (0x5B).
+LINK_ACTIONS = {"hold": 0, "centre": 1, "limp": 2}
+
+
+def crc16(data: bytes) -> int:
+    """CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF), as the firmware computes it."""
+    return binascii.crc_hqx(data, 0xFFFF)
+
+
+def frame(command: int, payload: bytes = b"") -> bytes:
+    """One version-2 frame: ``00 COBS(command, length, payload, CRC-16 LE) 00``.
+
+    The delimiter 0x00 cannot occur inside a COBS block, so a receiver finds the next
+    frame after any corruption; the leading delimiter ends whatever came before.
+    """
+    if len(payload) > MAX_RELAY_BYTES:
+        raise SerialLinkError(f"payload of {len(payload)} bytes; at most 16", field="payload")
+    body = bytes([command, len(payload)]) + payload
+    return DELIMITER + cobs.encode(body + struct.pack("<H", crc16(body))) + DELIMITER
 
 
 def servo_degrees(angle_deg: float) -> int:
@@ -64,51 +96,80 @@ def _check_value(value: int, *, field: str) -> int:
 def set_all(*servo_deg: int) -> bytes:
     """0x50 frames for up to 16 joints (servo degrees); joints 8..15 go through a relay.
 
-    Every 0x50 frame carries exactly 8 values: missing joints are 0xFF (keep), so the
-    frame length never depends on the robot.
+    Every 0x50 frame carries exactly 8 values: missing joints are 0xFF (keep).
     """
     if len(servo_deg) > MAX_JOINTS:
         raise SerialLinkError(f"{len(servo_deg)} joints; at most {MAX_JOINTS}", field="joints")
     values = [_check_value(int(v), field="joints") for v in servo_deg]
     master = values[:JOINTS_PER_BOARD]
-    frame = bytes([SET_ALL, *master, *[KEEP_JOINT] * (JOINTS_PER_BOARD - len(master))])
+    frames = frame(SET_ALL, bytes([*master, *[KEEP_JOINT] * (JOINTS_PER_BOARD - len(master))]))
     slave = values[JOINTS_PER_BOARD:]
     if slave:
         inner = bytes([SET_ALL, *slave, *[KEEP_JOINT] * (JOINTS_PER_BOARD - len(slave))])
-        frame += relay(*inner)
-    return frame
+        frames += relay(*inner)
+    return frames
 
 
 def set_one(index: int, servo_deg: int) -> bytes:
     """0x51 frame for one joint (0..15; 8..15 relayed to the slave board)."""
     if not 0 <= index < MAX_JOINTS:
         raise SerialLinkError(f"joint index {index} outside 0..{MAX_JOINTS - 1}", field="index")
-    frame = bytes([SET_ONE, index % JOINTS_PER_BOARD, _check_value(servo_deg, field="value")])
-    return frame if index < JOINTS_PER_BOARD else relay(*frame)
+    payload = bytes([index % JOINTS_PER_BOARD, _check_value(servo_deg, field="value")])
+    if index < JOINTS_PER_BOARD:
+        return frame(SET_ONE, payload)
+    return relay(SET_ONE, *payload)
 
 
 def relay(*message: int) -> bytes:
-    """0x52 frame: send ``message`` (1..16 bytes) to the slave board over I2C."""
+    """0x52 frame: send ``message`` (one command and its payload, 1..16 bytes) to the
+    slave board over I2C, where it is executed as one command."""
     if not 1 <= len(message) <= MAX_RELAY_BYTES:
         raise SerialLinkError(
             f"relay of {len(message)} bytes; 1..{MAX_RELAY_BYTES} allowed", field="relay"
         )
-    return bytes([RELAY, len(message), *(_check_value(b, field="relay") for b in message)])
+    return frame(RELAY, bytes(_check_value(b, field="relay") for b in message))
+
+
+def unframed(frames: bytes) -> bytes:
+    """The command and payload of one frame (what a relay carries to the slave)."""
+    decoded = cobs.decode(frames.strip(DELIMITER))
+    return decoded[:1] + decoded[2:-2]
 
 
 def identify() -> bytes:
     """0x53: ask for the ``ID ...`` line."""
-    return bytes([IDENTIFY])
+    return frame(IDENTIFY)
 
 
 def status() -> bytes:
     """0x54: ask for the ``ST ...`` counters line."""
-    return bytes([STATUS])
+    return frame(STATUS)
 
 
 def toggle_led() -> bytes:
     """0x5F: toggle the user LED."""
-    return bytes([TOGGLE_LED])
+    return frame(TOGGLE_LED)
+
+
+def select_protocol(version: int) -> bytes:
+    """0x5A: switch the board's serial link to protocol ``version`` (1) until reset."""
+    if version != LEGACY_PROTOCOL_VERSION:
+        raise SerialLinkError(f"protocol {version}: only 1 can be selected", field="version")
+    return frame(SELECT_PROTOCOL, bytes([version]) + CONFIRM)
+
+
+def link_timeout(timeout_s: float, action: str = "centre") -> bytes:
+    """0x5B: after ``timeout_s`` without a valid host frame (host mode), apply ``action``
+    (``hold``, ``centre`` = every joint to 90 servo degrees, ``limp`` = no pulses);
+    0 switches the timeout off."""
+    if action not in LINK_ACTIONS:
+        raise SerialLinkError(
+            f"link action {action!r}; one of {sorted(LINK_ACTIONS)}", field="action"
+        )
+    milliseconds = round(timeout_s * 1000.0)
+    if not 0 <= milliseconds <= 0xFFFF:
+        raise SerialLinkError(f"link timeout {timeout_s} s outside 0..65.535 s", field="timeout")
+    return frame(LINK_TIMEOUT, struct.pack("<HB", milliseconds, LINK_ACTIONS[action]))
 
 
 def _tenths(value_deg: float) -> int:
@@ -125,28 +186,47 @@ def oscillator(index: int, amplitude_deg: float, offset_deg: float, phase_deg: f
         raise SerialLinkError(f"oscillator index {index} outside 0..7", field="index")
     values = [_tenths(amplitude_deg), _tenths(offset_deg), _tenths(math.fmod(phase_deg, 360.0))]
     values = [max(-32768, min(32767, v)) for v in values]
-    return bytes([OSCILLATOR, index]) + struct.pack("<hhh", *values)
+    return frame(OSCILLATOR, bytes([index]) + struct.pack("<hhh", *values))
 
 
 def frequency(hz: float) -> bytes:
     """0x56: oscillator frequency in Hz (sent as uint16 millihertz; the board caps 10 Hz)."""
     millihertz = round(min(MAX_FREQUENCY_HZ, max(0.0, hz)) * 1000.0)
-    return bytes([FREQUENCY]) + struct.pack("<H", millihertz)
+    return frame(FREQUENCY, struct.pack("<H", millihertz))
+
+
+def _mode(value: int | bool) -> int:
+    mode = int(value)
+    if mode not in (0, 1, 2):
+        raise SerialLinkError(f"mode {value}; 0, 1 or 2", field="mode")
+    return mode
 
 
 def autonomous(start: int | bool) -> bytes:
-    """0x57: start (1) or stop (0) the board's own oscillators."""
-    return bytes([AUTONOMOUS, 1 if start else 0])
+    """0x57: start (1), start and keep the slave board in phase (2), or stop (0) the
+    board's own oscillators; carries the confirmation."""
+    return frame(AUTONOMOUS, bytes([_mode(start)]) + CONFIRM)
 
 
 def save(autostart: int | bool) -> bytes:
-    """0x58: store the oscillators in EEPROM; 1 = start them at every power-on, 0 = don't."""
-    return bytes([SAVE, 1 if autostart else 0])
+    """0x58: store the oscillators in EEPROM; 1 = start them at every power-on (2: and
+    keep the slave in phase), 0 = don't; carries the confirmation."""
+    return frame(SAVE, bytes([_mode(autostart)]) + CONFIRM)
 
 
-def wire_seconds(frame: bytes, *, baud: int = BAUD) -> float:
-    """Time the frame occupies the serial line (8N1)."""
-    return len(frame) * BITS_PER_BYTE / baud
+def wire_seconds(frames: bytes, *, baud: int = BAUD) -> float:
+    """Time the frames occupy the serial line (8N1)."""
+    return len(frames) * BITS_PER_BYTE / baud
+
+
+def banner_reset(line: str) -> str | None:
+    """The reset cause of a banner line (``Ok! ... reset=watchdog``), else None."""
+    if BANNER_MARK not in line:
+        return None
+    for part in line.split():
+        if part.startswith("reset="):
+            return part.removeprefix("reset=")
+    return "unknown"
 
 
 @dataclass(frozen=True)
@@ -158,10 +238,11 @@ class Identity:
     protocol: int
     role: str
     joints: int
+    reset: str = "unknown"
 
 
 def parse_identity(line: str) -> Identity:
-    """Parse ``ID hormodular-firmware 1.0 protocol=1 role=master joints=8``."""
+    """Parse ``ID hormodular-firmware 2.0 protocol=2 role=master joints=8 reset=power``."""
     parts = line.strip().split()
     if len(parts) < 3 or parts[0] != "ID":
         raise SerialLinkError(f"not an identify reply: {line!r}", field="ID")
@@ -173,6 +254,7 @@ def parse_identity(line: str) -> Identity:
             protocol=int(fields["protocol"]),
             role=fields["role"],
             joints=int(fields["joints"]),
+            reset=fields.get("reset", "unknown"),
         )
     except (KeyError, ValueError) as error:
         raise SerialLinkError(f"incomplete identify reply: {line!r}", field="ID") from error
@@ -198,6 +280,10 @@ def encode(method: str, args: Sequence[str]) -> bytes:
         return set_one(int(args[0]), int(args[1]))
     if method == "relay":
         return relay(*(int(a, 16) for a in args))
+    if method == "select_protocol":
+        return select_protocol(int(args[0]))
+    if method == "link_timeout":
+        return link_timeout(float(args[0]), args[1])
     if method == "oscillator":
         return oscillator(int(args[0]), float(args[1]), float(args[2]), float(args[3]))
     if method == "frequency":

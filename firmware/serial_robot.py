@@ -15,7 +15,7 @@ from typing import Any
 
 from hormodular.controller import RobotInterface, check_joint_targets
 from hormodular.firmware import protocol
-from hormodular.firmware.errors import SerialLinkError
+from hormodular.firmware.errors import BoardResetError, SerialLinkError
 
 log = logging.getLogger("hormodular.firmware")
 
@@ -92,6 +92,7 @@ class SerialRobot(RobotInterface):
         self.banner: str | None = None
         self.frames_sent = 0
         self.updates_dropped = 0
+        self.resets: list[str] = []
         self._rx = bytearray()
 
     # -- life cycle -------------------------------------------------------------------
@@ -171,6 +172,7 @@ class SerialRobot(RobotInterface):
         self._require_open()
         if seconds < 0:
             raise SerialLinkError(f"cannot advance by {seconds} s", field="seconds")
+        self._poll_input()
         self._deadline += seconds
         now = time.monotonic()
         if self._deadline < now - _MAX_CATCH_UP_S:
@@ -231,12 +233,16 @@ class SerialRobot(RobotInterface):
     ) -> None:
         """Upload one oscillator per joint and start the board's own gait.
 
-        Joints 8..15 are relayed to the slave board (which cannot answer over I2C, so
-        only the master's replies are checked). With ``save`` each board stores its
-        oscillators in EEPROM and starts them at every power-on.
+        Joints 8..15 are relayed to the slave board (which cannot answer over I2C: the
+        master's ``relay_failed`` counter is checked instead, before and after the
+        start). With ``save`` each board stores its oscillators in EEPROM and starts
+        them at every power-on. On two boards the master sends the slave its phase
+        every second, so the boards do not drift apart.
 
         Raises:
-            SerialLinkError: wrong count, or the master refused a command.
+            SerialLinkError: wrong count, the master refused a command, or a relay to
+                the slave board failed (counted in ``relay_failed``); then neither board
+                is started.
         """
         if len(oscillators) != self.joint_count:
             raise SerialLinkError(
@@ -246,29 +252,42 @@ class SerialRobot(RobotInterface):
         self._flush_pending(wait=True)
         self._pending = None
         per = protocol.JOINTS_PER_BOARD
+        has_slave = self.joint_count > per
+        failed_before = int(self.status()["relay_failed"]) if has_slave else 0
         for index, o in enumerate(oscillators):
             frame = protocol.oscillator(index % per, o.amplitude_deg, o.offset_deg, o.phase_deg)
             if index < per:
                 self._expect_ok(frame, f"oscillator {index}")
             else:
-                self._write(protocol.relay(*frame))
-        has_slave = self.joint_count > per
+                self._relay(frame)
         if has_slave:
-            self._write(protocol.relay(*protocol.frequency(frequency_hz)))
+            self._relay(protocol.frequency(frequency_hz))
         self._expect_ok(protocol.frequency(frequency_hz), "frequency")
+        # Mode 2: the master keeps the slave in phase (a phase message every second).
+        mode = 2 if has_slave else 1
         if save:
             if has_slave:
-                self._write(protocol.relay(*protocol.save(True)))
-            self._expect_ok(protocol.save(True), "save")
-        # Start the slave first: both boards then start within one frame time (~1 ms).
+                self._relay(protocol.save(1))
+            self._expect_ok(protocol.save(mode), "save")
         if has_slave:
-            self._write(protocol.relay(*protocol.autonomous(True)))
-        self._expect_ok(protocol.autonomous(True), "autonomous")
+            # Every relay so far must have reached the slave before anything starts.
+            self._check_relays(failed_before, "the slave's oscillators")
+            # Start the slave first: both boards then start within one frame time (~1 ms).
+            self._relay(protocol.autonomous(1))
+        self._expect_ok(protocol.autonomous(mode), "autonomous")
+        if has_slave:
+            self._check_relays(failed_before, "the slave's start")
+
+    def set_link_timeout(self, timeout_s: float, action: str = "centre") -> None:
+        """After ``timeout_s`` without a frame from the host (in host mode) the board
+        applies ``action``: ``hold``, ``centre`` (every joint to 0, servo 90) or ``limp``
+        (no pulses). 0 switches it off (the power-on default)."""
+        self._expect_ok(protocol.link_timeout(timeout_s, action), "link timeout")
 
     def stop_autonomous(self) -> None:
         """Stop the board's own gait (joints stay where they are)."""
         if self.joint_count > protocol.JOINTS_PER_BOARD:
-            self._write(protocol.relay(*protocol.autonomous(False)))
+            self._relay(protocol.autonomous(False))
         self._expect_ok(protocol.autonomous(False), "autonomous")
 
     # -- internals --------------------------------------------------------------------
@@ -301,6 +320,12 @@ class SerialRobot(RobotInterface):
                 next_query = time.monotonic() + 0.5
             elif line.startswith("ID "):
                 self.identity = protocol.parse_identity(line)
+                if self.identity.protocol != protocol.PROTOCOL_VERSION:
+                    raise SerialLinkError(
+                        f"the board speaks protocol {self.identity.protocol}, this host "
+                        f"{protocol.PROTOCOL_VERSION}: flash the current firmware",
+                        source=self.port,
+                    )
                 if self.identity.role != "master":
                     raise SerialLinkError(
                         f"the board on this port is a {self.identity.role} board; connect "
@@ -361,19 +386,70 @@ class SerialRobot(RobotInterface):
         spacing = _RATE_TOLERANCE / self.max_rate_hz
         self._link_free_at = max(self._link_free_at, now + spacing)
 
+    def _relay(self, frame: bytes) -> None:
+        """Send the command of ``frame`` to the slave board through the master."""
+        self._write(protocol.relay(*protocol.unframed(frame)))
+
+    def _check_relays(self, failed_before: int, what: str) -> None:
+        failed = int(self.status()["relay_failed"]) - failed_before
+        if failed > 0:
+            raise SerialLinkError(
+                f"{failed} relay(s) to the slave board failed while sending {what}: is the "
+                "slave connected and powered (I2C address 2)?",
+                source=self.port,
+            )
+
+    def _check_banner(self, line: str) -> None:
+        """A banner after the handshake means the board reset: raise, naming the cause."""
+        cause = protocol.banner_reset(line)
+        if cause is None:
+            return
+        self.resets.append(cause)
+        raise BoardResetError(
+            f"the board reset (reset={cause}): it re-centred its servos and lost any "
+            f"uploaded gait or link timeout; banner {line!r}",
+            source=self.port,
+        )
+
+    def _poll_input(self) -> None:
+        """Read whatever the board sent unasked and look for a banner (a reset)."""
+        waiting = getattr(self._serial, "in_waiting", 0)
+        if not waiting:
+            return
+        self._rx += self._serial.read(waiting)
+        while b"\n" in self._rx:
+            raw, _, rest = bytes(self._rx).partition(b"\n")
+            self._rx = bytearray(rest)
+            self._check_banner(raw.decode("ascii", errors="replace").strip())
+
     def _query(self, frame: bytes, prefix: str, *, timeout_s: float = 1.0) -> str:
         self._flush_pending(wait=True)
-        self._serial.reset_input_buffer()
+        self._poll_input()
         self._rx.clear()
         self._write(frame)
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             line = self._read_line()
-            if line is not None and line.startswith(prefix):
+            if line is None:
+                continue
+            self._check_banner(line)
+            if line.startswith(prefix):
                 return line
         raise SerialLinkError(f"no {prefix.strip()} reply within {timeout_s:g} s", source=self.port)
 
-    def _expect_ok(self, frame: bytes, what: str) -> None:
-        line = self._query(frame, "", timeout_s=1.0)
-        if line != "OK":
-            raise SerialLinkError(f"board refused {what}: {line!r}", source=self.port)
+    def _expect_ok(self, frame: bytes, what: str, *, attempts: int = 3) -> None:
+        """Send a configuration frame and wait for ``OK``; a frame the board dropped
+        (no reply: a CRC error on the line) is sent again, up to ``attempts`` times
+        (every configuration command is idempotent)."""
+        for attempt in range(attempts):
+            try:
+                line = self._query(frame, "", timeout_s=1.0)
+            except BoardResetError:
+                raise
+            except SerialLinkError:
+                if attempt + 1 == attempts:
+                    raise
+                continue
+            if line != "OK":
+                raise SerialLinkError(f"board refused {what}: {line!r}", source=self.port)
+            return

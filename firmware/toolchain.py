@@ -50,7 +50,16 @@ _COMMON_FLAGS = (
 _CXX_FLAGS = ("-std=gnu++11", "-fno-exceptions", "-fno-threadsafe-statics", "-fno-rtti")
 _C_FLAGS = ("-std=gnu11",)
 _OWN_WARNINGS = ("-Wall", "-Wextra", "-Werror")
-FIRMWARE_SOURCES = ("protocol.cpp", "servo_timer.cpp", "board_firmware.cpp")
+FIRMWARE_SOURCES = (
+    "protocol.cpp",
+    "servo_timer.cpp",
+    "uart.cpp",
+    "twi.cpp",
+    "board_firmware.cpp",
+)
+#: Core sources the firmware replaces with its own drivers (their interrupt handlers
+#: would clash with uart.cpp and twi.cpp).
+_REPLACED_CORE = ("HardwareSerial",)
 VECTOR_TEST_SOURCES = ("protocol.cpp", "vector_runner.cpp", "vector_test_avr.cpp")
 
 
@@ -136,8 +145,6 @@ def _include_flags() -> list[str]:
     return [
         f"-I{core / 'cores' / 'arduino'}",
         f"-I{core / 'variants' / 'standard'}",
-        f"-I{core / 'libraries' / 'Wire' / 'src'}",
-        f"-I{core / 'libraries' / 'Wire' / 'src' / 'utility'}",
     ]
 
 
@@ -154,7 +161,7 @@ def _compile(source: Path, obj: Path, extra: Sequence[str] = ()) -> Path:
 
 
 def core_objects(obj_dir: Path) -> list[Path]:
-    """Compile (once; cached by flags) the Arduino core and the Wire library."""
+    """Compile (once; cached by flags) the Arduino core without its serial driver."""
     core = arduino_dir()
     if not (core / "cores" / "arduino" / "Arduino.h").is_file():
         raise ToolchainError(
@@ -163,10 +170,7 @@ def core_objects(obj_dir: Path) -> list[Path]:
     sources = sorted((core / "cores" / "arduino").glob("*.c"))
     sources += sorted((core / "cores" / "arduino").glob("*.cpp"))
     sources += sorted((core / "cores" / "arduino").glob("*.S"))
-    sources += [
-        core / "libraries" / "Wire" / "src" / "Wire.cpp",
-        core / "libraries" / "Wire" / "src" / "utility" / "twi.c",
-    ]
+    sources = [s for s in sources if not s.name.startswith(_REPLACED_CORE)]
     key = hashlib.sha256(" ".join((*_COMMON_FLAGS, str(core))).encode()).hexdigest()[:12]
     cache = obj_dir / f"core-{key}"
     objects = []

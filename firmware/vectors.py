@@ -31,15 +31,20 @@ class VectorCase:
     steps: tuple[Step, ...] = field(default_factory=tuple)
 
     def host_frames(self) -> list[tuple[str, tuple[str, ...], bytes, int]]:
-        """``(method, args, expected bytes, line)`` for each ``host`` line and its ``send``."""
+        """``(method, args, expected bytes, line)`` for each ``host`` line and the
+        ``send`` lines that follow it."""
         found = []
         for i, step in enumerate(self.steps):
             if step.words[0] != "host":
                 continue
-            following = self.steps[i + 1] if i + 1 < len(self.steps) else None
-            if following is None or following.words[0] != "send":
+            sends = []
+            for following in self.steps[i + 1 :]:
+                if following.words[0] != "send":
+                    break
+                sends.extend(following.words[1:])
+            if not sends:
                 raise FirmwareError("host line without a send line", field=f"line {step.line}")
-            expected = bytes(int(word, 16) for word in following.words[1:])
+            expected = bytes(int(word, 16) for word in sends)
             found.append((step.words[1], step.words[2:], expected, step.line))
         return found
 

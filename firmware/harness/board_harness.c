@@ -6,6 +6,10 @@
  *
  * - UART0 of the (master) board is bridged to a pseudo-terminal, paced at 57600 baud
  *   8N1 like a real line; with --slave-elf the slave board gets a pty of its own.
+ *   As strict as the chip: no XON/XOFF (the line has no flow control), a 2-byte
+ *   receive FIFO (a byte arriving while two wait unread is lost and sets DOR0), and
+ *   EEPROM writes that keep EEPE set for 3.3 ms (simavr finishes them at once).
+ *   MCUSR starts with PORF set, as after a power-on.
  * - Every servo pin (8, 9, 10, 11, A0..A3) is watched; each complete pulse is written
  *   to FILE as a JSON line {"t_us": rising edge, "pin": "9", "pulse_us": width}.
  *   Slave pins are named "slave:8" ... The LED (pin 13) writes {"t_us", "pin": "13",
@@ -77,12 +81,12 @@ typedef struct {
   int slave_fd; /* kept open so output is buffered before a client connects */
   char name[128];
   const char* prefix; /* "" for the master, "slave:" for the slave board */
-  int xon;
-  uint64_t next_rx_cycle;
   uint64_t cycles_per_byte;
   uint8_t out[OUT_BUFFER];
   size_t out_len;
   avr_irq_t* input;
+  avr_uart_t* uart;
+  unsigned long overruns; /* bytes the 2-byte FIFO lost */
   int registers_reported;
 } uart_bridge_t;
 
@@ -93,6 +97,8 @@ typedef struct {
 #define REG_UBRR0L 0xC4
 #define REG_UBRR0H 0xC5
 #define REG_WDTCSR 0x60
+#define REG_MCUSR 0x54
+#define PORF_MASK 0x01
 
 /* The line settings the firmware programmed, read from the chip's registers when it
  * sends its first byte: {"t_us", "registers": {"UBRR0", "UCSR0A", ...}}. */
@@ -110,23 +116,33 @@ static void uart_output_hook(struct avr_irq_t* irq, uint32_t value, void* param)
   }
 }
 
-static void uart_xon_hook(struct avr_irq_t* irq, uint32_t value, void* param) {
-  (void)irq;
-  (void)value;
-  ((uart_bridge_t*)param)->xon = 1;
+/* simavr's UART buffers 64 received bytes and shows each one byte time after it was
+ * handed over; the chip holds 2 complete bytes in UDR0. A byte arriving while 2 wait
+ * unread plus the one simavr is still "shifting in" is lost, as on the chip. */
+#define CHIP_RX_FIFO 2u
+#define SIMAVR_PENDING 1u
+#define DOR0_MASK 0x08
+
+static avr_uart_t* find_uart(avr_t* avr) {
+  for (avr_io_t* io = avr->io_port; io; io = io->next) {
+    if (io->kind && !strcmp(io->kind, "uart")) {
+      return (avr_uart_t*)io;
+    }
+  }
+  return NULL;
 }
 
-static void uart_xoff_hook(struct avr_irq_t* irq, uint32_t value, void* param) {
-  (void)irq;
-  (void)value;
-  ((uart_bridge_t*)param)->xon = 0;
+static unsigned unread_bytes(avr_uart_t* uart) {
+  return (unsigned)((uart->input.write - uart->input.read) & (uart_fifo_fifo_size - 1u));
 }
+
+static avr_cycle_count_t uart_rx_timer(avr_t* avr, avr_cycle_count_t when, void* param);
 
 static int uart_bridge_init(uart_bridge_t* b, avr_t* avr, const char* prefix) {
   memset(b, 0, sizeof(*b));
   b->avr = avr;
   b->prefix = prefix;
-  b->xon = 1;
+  b->uart = find_uart(avr);
   b->cycles_per_byte = (uint64_t)avr->frequency * BITS_PER_BYTE / BAUD;
   if (openpty(&b->master_fd, &b->slave_fd, b->name, NULL, NULL) < 0) {
     fprintf(stderr, "board_harness: openpty: %s\n", strerror(errno));
@@ -144,15 +160,12 @@ static int uart_bridge_init(uart_bridge_t* b, avr_t* avr, const char* prefix) {
   avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
   avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
                           uart_output_hook, b);
-  avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON),
-                          uart_xon_hook, b);
-  avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF),
-                          uart_xoff_hook, b);
   b->input = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+  avr_cycle_timer_register(avr, b->cycles_per_byte, uart_rx_timer, b);
   return 0;
 }
 
-/* Move bytes both ways; at most one byte per byte-time goes into the UART. */
+/* Move the board's output to the pty (input: uart_rx_timer). */
 static void uart_bridge_service(uart_bridge_t* b) {
   if (b->out_len > 0) {
     ssize_t written = write(b->master_fd, b->out, b->out_len);
@@ -163,13 +176,28 @@ static void uart_bridge_service(uart_bridge_t* b) {
       b->out_len = 0; /* nobody can take it: drop like an unplugged cable */
     }
   }
-  if (b->xon && b->avr->cycle >= b->next_rx_cycle) {
-    uint8_t byte;
-    if (read(b->master_fd, &byte, 1) == 1) {
+}
+
+/* One byte per byte time, on the exact cycle (a cycle timer, not the 0.1 ms service
+ * loop, which would bunch bytes closer than the line can), whether or not the
+ * firmware keeps up (no flow control). */
+static avr_cycle_count_t uart_rx_timer(avr_t* avr, avr_cycle_count_t when, void* param) {
+  uart_bridge_t* b = (uart_bridge_t*)param;
+  uint8_t byte;
+  if (read(b->master_fd, &byte, 1) == 1) {
+    if (b->uart) {
+      /* simavr paces its receiver at the firmware's own baud; the chip takes bytes at
+       * the sender's rate (it resynchronises on every start bit). */
+      b->uart->cycles_per_byte = b->cycles_per_byte;
+    }
+    if (b->uart && unread_bytes(b->uart) >= CHIP_RX_FIFO + SIMAVR_PENDING) {
+      avr->data[REG_UCSR0A] |= DOR0_MASK; /* overrun: the new byte is lost */
+      ++b->overruns;
+    } else {
       avr_raise_irq(b->input, byte);
-      b->next_rx_cycle = b->avr->cycle + b->cycles_per_byte;
     }
   }
+  return when + b->cycles_per_byte;
 }
 
 /* ---- servo pulses and LED ------------------------------------------------------- */
@@ -412,6 +440,49 @@ static void i2c_init(i2c_bus_t* bus, avr_t* master, avr_t* slave, int device_pre
   }
 }
 
+/* ---- EEPROM write time ---------------------------------------------------------- */
+
+#define REG_EECR 0x3F
+#define EEPE_MASK 0x02
+#define EEMPE_MASK 0x04
+#define EEPROM_WRITE_US 3300u /* datasheet: 3.3 ms per byte */
+
+typedef struct {
+  avr_t* avr;
+  int busy;
+  uint8_t last;
+} eeprom_timing_t;
+
+static avr_cycle_count_t eeprom_done(avr_t* avr, avr_cycle_count_t when, void* param) {
+  (void)when;
+  eeprom_timing_t* t = (eeprom_timing_t*)param;
+  t->busy = 0;
+  avr->data[REG_EECR] &= (uint8_t)~EEPE_MASK;
+  return 0;
+}
+
+/* Runs after simavr's own EECR handler, which writes the byte at once and clears EEPE:
+ * keep EEPE set for the chip's write time, so firmware waiting for it waits as long. */
+static void eeprom_eecr_hook(avr_t* avr, avr_io_addr_t addr, uint8_t value, void* param) {
+  (void)addr;
+  eeprom_timing_t* t = (eeprom_timing_t*)param;
+  const int starts_write = (value & EEPE_MASK) && (t->last & EEMPE_MASK) && !t->busy;
+  t->last = value;
+  if (starts_write) {
+    t->busy = 1;
+    avr_cycle_timer_register_usec(avr, EEPROM_WRITE_US, eeprom_done, t);
+  }
+  if (t->busy) {
+    avr->data[REG_EECR] |= EEPE_MASK;
+  }
+}
+
+static void eeprom_timing_init(eeprom_timing_t* t, avr_t* avr) {
+  memset(t, 0, sizeof(*t));
+  t->avr = avr;
+  avr_register_io_write(avr, REG_EECR, eeprom_eecr_hook, t);
+}
+
 /* ---- EEPROM file: what the board saved survives a "power cycle" (a new run) ------- */
 
 #define EEPROM_BYTES 1024 /* ATmega328P */
@@ -462,6 +533,7 @@ static avr_t* load_board(const char* path) {
     firmware.frequency = 16000000;
   }
   avr_load_firmware(avr, &firmware);
+  avr->data[REG_MCUSR] = PORF_MASK; /* a power-on reset */
   return avr;
 }
 
@@ -535,6 +607,11 @@ int main(int argc, char** argv) {
   }
   if (slave && slave_eeprom) {
     eeprom_load(slave, slave_eeprom);
+  }
+  static eeprom_timing_t master_eeprom_timing, slave_eeprom_timing;
+  eeprom_timing_init(&master_eeprom_timing, master);
+  if (slave) {
+    eeprom_timing_init(&slave_eeprom_timing, slave);
   }
   static uart_bridge_t master_uart, slave_uart;
   static pin_watch_t master_pins[SERVO_COUNT + 1], slave_pins[SERVO_COUNT + 1];

@@ -3,21 +3,37 @@
 // One source for both boards: built with -DHM_SLAVE_BOARD it is the slave board, which
 // takes its commands from the I2C bus (address 2) instead of relaying them there.
 // UART0 runs at 57600 baud 8N1 on both boards; the protocol is docs/firmware-protocol.md.
+// The Arduino core provides millis()/micros() and the pin helpers only: the UART and
+// I2C drivers are our own (uart.cpp, twi.cpp), the servos run from Timer1.
 #include <Arduino.h>
-#include <Wire.h>
 #include <avr/eeprom.h>
+#include <avr/wdt.h>
 #include <util/atomic.h>
 
 #include "protocol.h"
 #include "servo_timer.h"
+#include "twi.h"
+#include "uart.h"
+
+// The reset cause, read before anything clears it (.init3 runs before the C++ runtime).
+// Optiboot (the Uno-style bootloader) clears MCUSR itself and hands its value over in
+// r2; read that when MCUSR is empty. The watchdog is switched off here: after a
+// watchdog reset it stays on at 16 ms and would reset the board again during setup.
+uint8_t g_reset_cause __attribute__((section(".noinit")));
+extern "C" void read_reset_cause() __attribute__((naked, used, section(".init3")));
+extern "C" void read_reset_cause() {
+  uint8_t from_bootloader;
+  asm volatile("mov %0, r2" : "=r"(from_bootloader));
+  const uint8_t mcusr = MCUSR;
+  g_reset_cause = static_cast<uint8_t>((mcusr != 0u ? mcusr : from_bootloader) & 0x0Fu);
+  MCUSR = 0;
+  wdt_disable();
+}
 
 namespace {
 
-const uint32_t kBaud = 57600;
-const uint16_t kUbrr = 34;  // with U2X: 16 MHz / (8 * 35) = 57,143 baud (-0.79 %)
 const uint8_t kLedPin = 13;
 const uint16_t kOscillatorPeriodMs = 20;  // autonomous joints follow the 50 Hz servo frame
-const uint32_t kI2cTimeoutUs = 3000;      // a missing slave must never hang the master
 const uint16_t kEepromMagic = 0x4D48;     // "HM"
 
 #ifdef HM_SLAVE_BOARD
@@ -43,25 +59,52 @@ uint8_t checksum_of(const SavedConfig& saved) {
   return sum;
 }
 
+// EEPROM writes take 3.3 ms per byte on the chip: one byte per loop pass, never
+// waiting, so the servos and oscillators keep running while a gait is saved.
+SavedConfig g_saving;
+uint8_t g_save_index = sizeof(SavedConfig);  // sizeof: nothing to write
+bool g_save_reply = false;                   // "OK" is due once the last byte is written
+
+void eeprom_step() {
+  if (g_save_reply && eeprom_is_ready()) {
+    g_save_reply = false;
+    hm::uart::print("OK\r\n");
+    return;
+  }
+  if (g_save_index >= sizeof(SavedConfig) || !eeprom_is_ready()) {
+    return;
+  }
+  const uint8_t* bytes = reinterpret_cast<const uint8_t*>(&g_saving);
+  uint8_t* address = reinterpret_cast<uint8_t*>(static_cast<uintptr_t>(g_save_index));
+  if (eeprom_read_byte(address) != bytes[g_save_index]) {
+    eeprom_write_byte(address, bytes[g_save_index]);  // starts the write, returns at once
+  }
+  ++g_save_index;
+  g_save_reply = g_save_index == sizeof(SavedConfig);  // done once the last write ends
+}
+
 class FirmwareIo : public hm::BoardIo {
  public:
   void reply(const char* line) override {
-    Serial.print(line);
-    Serial.print("\r\n");
+    hm::uart::print(line);
+    hm::uart::print("\r\n");
   }
   bool relay(const uint8_t* bytes, uint8_t length) override {
-    Wire.beginTransmission(hm::kSlaveAddress);
-    Wire.write(bytes, length);
-    return Wire.endTransmission() == 0;
+#ifdef HM_SLAVE_BOARD
+    (void)bytes;
+    (void)length;
+    return false;
+#else
+    return hm::twi::queue(hm::kSlaveAddress, bytes, length);
+#endif
   }
-  void save(const hm::AutonomousConfig& config, bool autostart) override {
-    SavedConfig saved;
-    saved.magic = kEepromMagic;
-    saved.version = hm::kProtocolVersion;
-    saved.autostart = autostart ? 1u : 0u;
-    saved.config = config;
-    saved.checksum = checksum_of(saved);
-    eeprom_update_block(&saved, reinterpret_cast<void*>(0), sizeof(saved));
+  void save(const hm::AutonomousConfig& config, uint8_t autostart) override {
+    g_saving.magic = kEepromMagic;
+    g_saving.version = hm::kProtocolVersion;
+    g_saving.autostart = autostart;
+    g_saving.config = config;
+    g_saving.checksum = checksum_of(g_saving);
+    g_save_index = 0;
   }
   void led(bool on) override { digitalWrite(kLedPin, on ? HIGH : LOW); }
 };
@@ -70,60 +113,37 @@ FirmwareIo g_io;
 hm::Board g_board(kRole, g_io);
 uint32_t g_last_tick_ms = 0;
 
-#ifdef HM_SLAVE_BOARD
-// I2C messages arrive in the TWI interrupt; the loop executes them.
-const uint8_t kMessageSlots = 4;
-volatile uint8_t g_message_lengths[kMessageSlots];
-uint8_t g_messages[kMessageSlots][hm::kMaxPayload + 1];
-volatile uint8_t g_message_head = 0;  // next slot the interrupt fills
-uint8_t g_message_tail = 0;           // next slot the loop executes
-
-void on_i2c_receive(int count) {
-  const uint8_t slot = g_message_head;
-  const uint8_t next = static_cast<uint8_t>((slot + 1u) % kMessageSlots);
-  uint8_t length = 0;
-  while (Wire.available() > 0) {
-    const int value = Wire.read();
-    if (next != g_message_tail && length < sizeof(g_messages[0])) {
-      g_messages[slot][length++] = static_cast<uint8_t>(value);
-    }
-  }
-  (void)count;
-  if (next != g_message_tail && length > 0u) {  // a full queue drops the message
-    g_message_lengths[slot] = length;
-    g_message_head = next;
-  }
-}
-
-void execute_i2c_messages(uint32_t now_ms) {
-  while (g_message_tail != g_message_head) {
-    g_board.receive_message(g_messages[g_message_tail], g_message_lengths[g_message_tail],
-                            now_ms);
-    g_message_tail = static_cast<uint8_t>((g_message_tail + 1u) % kMessageSlots);
-  }
-}
-#endif
-
 void load_saved_config(uint32_t now_ms) {
   SavedConfig saved;
   eeprom_read_block(&saved, reinterpret_cast<const void*>(0), sizeof(saved));
   if (saved.magic == kEepromMagic && saved.version == hm::kProtocolVersion &&
-      saved.checksum == checksum_of(saved) && saved.autostart == 1u) {
-    g_board.start_autonomous(saved.config, now_ms);
+      saved.checksum == checksum_of(saved) && saved.autostart != 0u && saved.autostart <= 2u) {
+    g_board.autostart(saved.config, saved.autostart, now_ms);
   }
 }
 
 uint16_t g_pulse_us[hm::kServoCount];
 
 // Hand changed widths to the timer; unchanged ones are skipped, which keeps the
-// interrupt-free sections (and so the servo edge jitter) rare.
+// interrupt-free sections rare.
 void update_servos() {
   for (uint8_t i = 0; i < hm::kServoCount; ++i) {
-    const uint16_t pulse = hm::pulse_us_for_tenths(g_board.joint_tenths(i));
+    const uint16_t tenths = g_board.joint_tenths(i);
+    const uint16_t pulse = tenths == hm::kLimpTenths ? 0u : hm::pulse_us_for_tenths(tenths);
     if (pulse != g_pulse_us[i]) {
       g_pulse_us[i] = pulse;
       hm::servo_set_pulse_us(i, pulse);
     }
+  }
+}
+
+void take_uart_errors() {
+  uint16_t framing;
+  uint16_t overrun;
+  uint16_t dropped;
+  hm::uart::take_errors(framing, overrun, dropped);
+  if ((framing | overrun | dropped) != 0u) {
+    g_board.add_uart_errors(framing, overrun, dropped);
   }
 }
 
@@ -138,33 +158,39 @@ void setup() {
   }
   hm::servos_begin(centre);
 #ifdef HM_SLAVE_BOARD
-  Wire.begin(hm::kSlaveAddress);
-  Wire.onReceive(on_i2c_receive);
+  hm::twi::begin_slave(hm::kSlaveAddress);
 #else
-  Wire.begin();
-  Wire.setWireTimeout(kI2cTimeoutUs, true);
+  hm::twi::begin_master();
 #endif
-  Serial.begin(kBaud);
-  // The Arduino core turns U2X off for 57600 baud at 16 MHz (UBRR0 = 16: 58,824 baud,
-  // +2.12 %, beyond the datasheet's +-2 %); U2X with UBRR0 = 34 is 57,143 baud, -0.79 %.
-  UCSR0A = _BV(U2X0);
-  UBRR0 = kUbrr;
+  hm::uart::begin();
+  g_board.set_reset_cause(g_reset_cause);
   load_saved_config(millis());
   update_servos();
+  wdt_enable(WDTO_500MS);  // the loop passes in well under 1 ms; a hang resets the board
   g_board.banner();
 }
 
 void loop() {
+  wdt_reset();
   const uint32_t now = millis();
-  while (Serial.available() > 0) {
-    g_board.receive(static_cast<uint8_t>(Serial.read()), millis());
+  for (int16_t byte = hm::uart::read(); byte >= 0; byte = hm::uart::read()) {
+    g_board.receive(static_cast<uint8_t>(byte), millis());
   }
+  take_uart_errors();
 #ifdef HM_SLAVE_BOARD
-  execute_i2c_messages(now);
+  uint8_t message[hm::twi::kMaxMessage + 1];
+  for (uint8_t n = hm::twi::next_message(message); n != 0u; n = hm::twi::next_message(message)) {
+    g_board.receive_message(message, n, now);
+  }
+#else
+  for (uint8_t failed = hm::twi::poll(micros()); failed != 0u; --failed) {
+    g_board.relay_failed();
+  }
 #endif
-  if (g_board.autonomous() && now - g_last_tick_ms >= kOscillatorPeriodMs) {
+  if (now - g_last_tick_ms >= kOscillatorPeriodMs) {
     g_last_tick_ms = now;
     g_board.tick(now);
   }
+  eeprom_step();
   update_servos();
 }

@@ -9,12 +9,16 @@
 namespace hm {
 
 const uint8_t kServoCount = 8;
+// The compare interrupt fires this long before each edge and waits for the exact
+// timer count, so another interrupt that delays it by less than this moves no edge.
+const uint16_t kServoWakeEarlyUs = 16;
 
 // Configure the pins and Timer1 (prescaler 8: 0.5 us per tick) and start pulsing;
 // every servo starts at `initial_us`.
 void servos_begin(uint16_t initial_us);
 
-// Pulse width of one servo from the next frame on (atomic with respect to the timer).
+// Pulse width of one servo from the next frame on (atomic with respect to the timer);
+// 0 sends no pulse at all (the servo goes limp), keeping the slot's timing.
 void servo_set_pulse_us(uint8_t index, uint16_t pulse_us);
 
 }  // namespace hm

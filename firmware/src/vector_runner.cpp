@@ -7,15 +7,24 @@
 
 #include "protocol.h"
 
+// The AVR build keeps the directive names in flash: its 2 KiB of RAM hold the string
+// literals (.data) and the stack.
+#ifdef __AVR__
+#include <avr/pgmspace.h>
+#define IS(text, literal) (strcmp_P((text), PSTR(literal)) == 0)
+#else
+#define IS(text, literal) (strcmp((text), (literal)) == 0)
+#endif
+
 namespace hm {
 
 namespace {
 
 // Small buffers: the AVR build runs in 2 KiB of RAM next to its string literals.
-const uint8_t kQueueDepth = 2;
-const uint8_t kReplyLength = 96;
-const uint16_t kLineLength = 104;
-const uint8_t kMaxTokens = 24;
+const uint8_t kQueueDepth = 1;
+const uint8_t kReplyLength = 200;
+const uint16_t kLineLength = 208;
+const uint8_t kMaxTokens = 40;
 
 // Records what the board asks the hardware to do.
 class RecordingIo : public BoardIo {
@@ -37,7 +46,10 @@ class RecordingIo : public BoardIo {
     ++relay_count;
     return acknowledge;
   }
-  void save(const AutonomousConfig&, bool autostart) override { saved = autostart ? 1 : 0; }
+  void save(const AutonomousConfig&, uint8_t autostart) override {
+    saved = static_cast<int8_t>(autostart);
+    reply("OK");
+  }
   void led(bool) override {}
 
   // Remove the oldest reply into `line`; false when none is queued.
@@ -45,7 +57,9 @@ class RecordingIo : public BoardIo {
     if (reply_count == 0u) {
       return false;
     }
-    strcpy(line, replies[0]);
+    if (line != NULL) {
+      strcpy(line, replies[0]);
+    }
     for (uint8_t i = 1; i < kQueueDepth; ++i) {
       strcpy(replies[i - 1], replies[i]);
     }
@@ -57,7 +71,9 @@ class RecordingIo : public BoardIo {
       return false;
     }
     length = relay_lengths[0];
-    memcpy(bytes, relays[0], length);
+    if (bytes != NULL) {
+      memcpy(bytes, relays[0], length);
+    }
     for (uint8_t i = 1; i < kQueueDepth; ++i) {
       memcpy(relays[i - 1], relays[i], kMaxRelayBytes);
       relay_lengths[i - 1] = relay_lengths[i];
@@ -98,21 +114,19 @@ uint8_t split(char* line, char** tokens) {
   return count;
 }
 
-// Join tokens with single blanks (replies use single blanks) into `out` (kReplyLength).
-void join(char** tokens, uint8_t count, char* out) {
-  uint8_t used = 0;
-  out[0] = '\0';
+// True when `text` is the tokens joined by single blanks (replies use single blanks).
+bool equals_joined(const char* text, char** tokens, uint8_t count) {
   for (uint8_t i = 0; i < count; ++i) {
+    if (i != 0u && *text++ != ' ') {
+      return false;
+    }
     const size_t length = strlen(tokens[i]);
-    if (used + length + 2u > kReplyLength) {
-      break;
+    if (strncmp(text, tokens[i], length) != 0) {
+      return false;
     }
-    if (i != 0u) {
-      out[used++] = ' ';
-    }
-    memcpy(out + used, tokens[i], length + 1u);
-    used = static_cast<uint8_t>(used + length);
+    text += length;
   }
+  return *text == '\0';
 }
 
 uint8_t parse_hex(char** tokens, uint8_t count, uint8_t* bytes) {
@@ -124,12 +138,14 @@ uint8_t parse_hex(char** tokens, uint8_t count, uint8_t* bytes) {
 
 uint16_t counter_value(const Counters& counters, const char* name, bool& known) {
   known = true;
-  if (strcmp(name, "frames") == 0) return counters.frames;
-  if (strcmp(name, "garbage") == 0) return counters.garbage;
-  if (strcmp(name, "clamped") == 0) return counters.clamped;
-  if (strcmp(name, "timeouts") == 0) return counters.timeouts;
-  if (strcmp(name, "errors") == 0) return counters.errors;
-  if (strcmp(name, "relay_failed") == 0) return counters.relay_failed;
+  if (IS(name, "frames")) return counters.frames;
+  if (IS(name, "bad_frames")) return counters.bad_frames;
+  if (IS(name, "link_lost")) return counters.link_lost;
+  if (IS(name, "garbage")) return counters.garbage;
+  if (IS(name, "clamped")) return counters.clamped;
+  if (IS(name, "timeouts")) return counters.timeouts;
+  if (IS(name, "errors")) return counters.errors;
+  if (IS(name, "relay_failed")) return counters.relay_failed;
   known = false;
   return 0;
 }
@@ -161,28 +177,54 @@ class CaseRunner {
   void run(char** tokens, uint8_t count, uint16_t line_number) {
     uint8_t bytes[kMaxTokens];
     const char* directive = tokens[0];
-    if (strcmp(directive, "host") == 0 || strcmp(directive, "slave") == 0) {
+    if (IS(directive, "host") || IS(directive, "slave")) {
       return;  // host: checked by the Python driver tests; slave: handled at case start
     }
-    if (strcmp(directive, "send") == 0) {
+    if (IS(directive, "send")) {
       const uint8_t n = parse_hex(tokens + 1, count - 1, bytes);
       for (uint8_t i = 0; i < n; ++i) {
         board_.receive(bytes[i], now_ms_);
       }
-    } else if (strcmp(directive, "message") == 0) {
+    } else if (IS(directive, "message")) {
       const uint8_t n = parse_hex(tokens + 1, count - 1, bytes);
       board_.receive_message(bytes, n, now_ms_);
-    } else if (strcmp(directive, "wait") == 0) {
+    } else if (IS(directive, "wait")) {
       now_ms_ += strtoul(tokens[1], NULL, 10);
       board_.tick(now_ms_);
-    } else if (strcmp(directive, "boot") == 0) {
+    } else if (IS(directive, "boot")) {
+      if (count >= 2) {
+        board_.set_reset_cause(static_cast<uint8_t>(strtoul(tokens[1], NULL, 16)));
+      }
       board_.banner();
-    } else if (strcmp(directive, "nack") == 0) {
+    } else if (IS(directive, "autostart") && count >= 2) {
+      const AutonomousConfig config = board_.config();
+      board_.autostart(config, static_cast<uint8_t>(strtoul(tokens[1], NULL, 10)), now_ms_);
+    } else if (IS(directive, "random") && count >= 3) {
+      // `random SEED N`: N bytes of a xorshift32 sequence, one per 174 us (57600 baud).
+      uint32_t state = static_cast<uint32_t>(strtoul(tokens[1], NULL, 10)) | 1u;
+      const uint32_t n = static_cast<uint32_t>(strtoul(tokens[2], NULL, 10));
+      for (uint32_t i = 0; i < n; ++i) {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        board_.receive(static_cast<uint8_t>(state >> 24), now_ms_ + i / 6u);
+        if (i % 120u == 119u) {
+          board_.tick(now_ms_ + i / 6u);
+        }
+      }
+      now_ms_ += n / 6u;
+      while (io_.pop_reply(NULL)) {
+      }
+      while (io_.pop_relay(NULL, bytes[0])) {
+      }
+    } else if (IS(directive, "nack")) {
       io_.acknowledge = false;
-    } else if (strcmp(directive, "expect") == 0 && count >= 2) {
+    } else if (IS(directive, "expect") && count >= 2) {
       expect(tokens + 1, count - 1, line_number);
     } else {
-      fail(line_number, "unknown directive");
+      fail(line_number, "unknown directive, it was:");
+      output_.write(directive);
+      output_.write("\n");
     }
   }
 
@@ -190,7 +232,7 @@ class CaseRunner {
   __attribute__((noinline)) void expect(char** tokens, uint8_t count, uint16_t line_number) {
     char message[64];
     const char* what = tokens[0];
-    if (strcmp(what, "joints") == 0 || strcmp(what, "pulses") == 0) {
+    if (IS(what, "joints") || IS(what, "pulses")) {
       if (count != 1u + kJointsPerBoard) {
         fail(line_number, "need 8 values");
         return;
@@ -208,30 +250,44 @@ class CaseRunner {
           fail(line_number, message);
         }
       }
-    } else if (strcmp(what, "led") == 0) {
+    } else if (IS(what, "protocol")) {
+      check_number("protocol", board_.protocol(), tokens[1], line_number);
+    } else if (IS(what, "frequency")) {
+      check_number("frequency", board_.config().frequency_mhz, tokens[1], line_number);
+    } else if (IS(what, "oscillator") && count == 5u) {
+      const Oscillator& o = board_.config().joints[strtoul(tokens[1], NULL, 10) & 7u];
+      check_number("A", static_cast<uint16_t>(o.amplitude_tenths), tokens[2], line_number);
+      check_number("O", static_cast<uint16_t>(o.offset_tenths), tokens[3], line_number);
+      check_number("PHI", static_cast<uint16_t>(o.phase_tenths), tokens[4], line_number);
+    } else if (IS(what, "limp")) {
+      for (uint8_t i = 0; i < kJointsPerBoard; ++i) {
+        if (board_.joint_tenths(i) != kLimpTenths) {
+          fail(line_number, "joint not limp");
+        }
+      }
+    } else if (IS(what, "led")) {
       check_number("led", board_.led_on() ? 1u : 0u, tokens[1], line_number);
-    } else if (strcmp(what, "mode") == 0) {
+    } else if (IS(what, "mode")) {
       const char* actual = board_.autonomous() ? "autonomous" : "host";
       if (strcmp(actual, tokens[1]) != 0) {
         snprintf(message, sizeof(message), "mode is %s", actual);
         fail(line_number, message);
       }
-    } else if (strcmp(what, "saved") == 0) {
-      const int8_t wanted = strcmp(tokens[1], "none") == 0
+    } else if (IS(what, "saved")) {
+      const int8_t wanted = IS(tokens[1], "none")
                                 ? static_cast<int8_t>(-1)
                                 : static_cast<int8_t>(strtol(tokens[1], NULL, 10));
       if (io_.saved != wanted) {
         snprintf(message, sizeof(message), "saved is %d", static_cast<int>(io_.saved));
         fail(line_number, message);
       }
-    } else if (strcmp(what, "reply") == 0) {
+    } else if (IS(what, "reply")) {
       expect_reply(tokens + 1, static_cast<uint8_t>(count - 1), line_number);
-    } else if (strcmp(what, "noreply") == 0) {
-      char reply[kReplyLength];
-      if (io_.pop_reply(reply)) {
+    } else if (IS(what, "noreply")) {
+      if (io_.pop_reply(NULL)) {
         fail(line_number, "unexpected reply");
       }
-    } else if (strcmp(what, "relay") == 0) {
+    } else if (IS(what, "relay")) {
       uint8_t wanted[kMaxTokens];
       uint8_t actual[kMaxRelayBytes];
       uint8_t length = 0;
@@ -243,7 +299,7 @@ class CaseRunner {
                  static_cast<unsigned>(length), static_cast<unsigned>(actual[0]));
         fail(line_number, message);
       }
-    } else if (strcmp(what, "norelay") == 0) {
+    } else if (IS(what, "norelay")) {
       uint8_t actual[kMaxRelayBytes];
       uint8_t length = 0;
       if (io_.pop_relay(actual, length)) {
@@ -263,11 +319,9 @@ class CaseRunner {
   __attribute__((noinline)) void expect_reply(char** tokens, uint8_t count,
                                               uint16_t line_number) {
     char reply[kReplyLength];
-    char wanted[kReplyLength];
-    join(tokens, count, wanted);
     if (!io_.pop_reply(reply)) {
       fail(line_number, "no reply");
-    } else if (strcmp(reply, wanted) != 0) {
+    } else if (!equals_joined(reply, tokens, count)) {
       fail(line_number, "reply differs, it was:");
       output_.write(reply);
       output_.write("\n");
@@ -278,7 +332,7 @@ class CaseRunner {
                     uint16_t line_number) {
     const uint16_t wanted = static_cast<uint16_t>(strtoul(wanted_text, NULL, 10));
     if (actual != wanted) {
-      char message[80];
+      char message[48];
       snprintf(message, sizeof(message), "%s is %u, expected %u", what,
                static_cast<unsigned>(actual), static_cast<unsigned>(wanted));
       fail(line_number, message);
@@ -294,9 +348,8 @@ class CaseRunner {
 };
 
 // Run lines until "end"; returns false on failure.
-bool run_case(LineSource& source, TextOutput& output, const char* name,
+__attribute__((noinline)) bool run_case(LineSource& source, TextOutput& output, const char* name, char* line,
               uint16_t& line_number) {
-  char line[kLineLength];
   char* tokens[kMaxTokens];
   // A "slave" line right after "case" selects the role; any other line is the first
   // directive, already split into `tokens`.
@@ -305,7 +358,7 @@ bool run_case(LineSource& source, TextOutput& output, const char* name,
   if (source.next_line(line, kLineLength)) {
     ++line_number;
     pending = split(line, tokens);
-    if (pending == 1u && strcmp(tokens[0], "slave") == 0) {
+    if (pending == 1u && IS(tokens[0], "slave")) {
       role = kSlave;
       pending = 0;
     }
@@ -325,7 +378,7 @@ bool run_case(LineSource& source, TextOutput& output, const char* name,
         continue;
       }
     }
-    if (strcmp(tokens[0], "end") == 0) {
+    if (IS(tokens[0], "end")) {
       break;
     }
     runner.run(tokens, n, line_number);
@@ -353,10 +406,9 @@ uint16_t run_vectors(LineSource& source, TextOutput& output) {
       continue;
     }
     if (strcmp(tokens[0], "case") != 0) {
-      char text[64];
-      snprintf(text, sizeof(text), "FAIL line %u: directive outside a case\n",
+      snprintf(line, kLineLength, "FAIL line %u: directive outside a case\n",
                static_cast<unsigned>(line_number));
-      output.write(text);
+      output.write(line);
       ++failures;
       continue;
     }
@@ -365,14 +417,13 @@ uint16_t run_vectors(LineSource& source, TextOutput& output) {
     strncpy(name, n > 1u ? tokens[1] : "?", sizeof(name) - 1);
     name[sizeof(name) - 1] = '\0';
     ++cases;
-    if (!run_case(source, output, name, line_number)) {
+    if (!run_case(source, output, name, line, line_number)) {
       ++failures;
     }
   }
-  char summary[64];
-  snprintf(summary, sizeof(summary), "vectors: %u cases, %u failures\n",
+  snprintf(line, kLineLength, "vectors: %u cases, %u failures\n",
            static_cast<unsigned>(cases), static_cast<unsigned>(failures));
-  output.write(summary);
+  output.write(line);
   return failures;
 }
 

@@ -44,9 +44,11 @@ def test_handshake_identifies_the_master(board):
         assert (robot.identity.role, robot.identity.joints, robot.identity.protocol) == (
             "master",
             8,
-            1,
+            2,
         )
-        assert robot.status()["mode"] == "host"
+        assert robot.identity.reset == "power"  # the harness powers the chip on
+        status = robot.status()
+        assert status["mode"] == "host" and status["reset"] == "power"
 
 
 def test_set_all_gives_the_documented_pulse_widths_on_each_pin(board):
@@ -314,12 +316,18 @@ def test_saved_gait_starts_by_itself_at_the_next_power_on(firmware_images, harne
         with SerialRobot(7, first.port) as robot:
             robot.upload_autonomous(oscillators, frequency, save=True)
     assert eeprom.stat().st_size == 1024
-    # Power on again with no host at all: the board must walk from its EEPROM.
+    # Power on again with no host at all: the board must walk from its EEPROM, fading
+    # the gait in over the first 2 s (soft start: not every servo jumps at once).
     with start_board(elf, pulses=tmp_path / "b.jsonl", harness=harness, eeprom=eeprom) as again:
-        wait_for(lambda: again.now_us() > 1_500_000, timeout_s=10)
+        wait_for(lambda: again.now_us() > 3_500_000, timeout_s=15)
         trains = pulse_trains(again.events())
-    _, rms = fit_to_oscillators(trains, SERVO_PINS[:7], oscillators, frequency, 200_000, 1_400_000)
+    _, rms = fit_to_oscillators(
+        trains, SERVO_PINS[:7], oscillators, frequency, 2_100_000, 3_400_000
+    )
     assert max(rms) < 40.0, rms
+    # Joint 1 (A 72 deg) swings less than a fifth of its range in the first 0.3 s.
+    early = [w for t, w in trains["9"] if t < 300_000]
+    assert max(early) - min(early) < 0.2 * 72 * 2 * 2000 / 180, early
 
 
 def test_autonomous_mode_on_two_boards(firmware_images, harness, tmp_path):
@@ -356,32 +364,48 @@ def test_autonomous_mode_on_two_boards(firmware_images, harness, tmp_path):
     assert max(slave_rms) < 40.0, slave_rms
     # Both boards saved their part: after a power cycle the whole robot walks alone.
     with start_board(pulses=tmp_path / "again.jsonl", **boards) as again:
-        wait_for(lambda: again.now_us() > 1_500_000, timeout_s=15)
+        wait_for(lambda: again.now_us() > 3_500_000, timeout_s=20)
         trains = pulse_trains(again.events())
     _, slave_rms = fit_to_oscillators(
-        trains, slave_pins, oscillators[8:], frequency, 200_000, 1_400_000
+        trains, slave_pins, oscillators[8:], frequency, 2_100_000, 3_400_000
     )
     assert max(slave_rms) < 40.0, slave_rms
 
 
-def test_ten_thousand_random_bytes_never_hang_the_firmware(board):
-    rng = np.random.default_rng(20240607)
-    garbage = rng.integers(0, 256, size=10_000, dtype=np.uint8).tobytes()
-    with SerialRobot(8, board.port) as robot:
-        written_at = board.now_us()
-        robot._serial.write(garbage)  # raw bytes: below the driver on purpose
-        robot._serial.flush()
-        # 10,000 bytes take 1.74 s on the line (emulated time), and the ~80 status and
-        # identify queries among them make the board send ~1.2 s of replies.
-        wait_for(lambda: board.now_us() > written_at + 3_200_000, timeout_s=60)
-        identity = robot.identify(timeout_s=10.0)
-        status = robot.status(timeout_s=10.0)
-        assert identity.role == "master"
-        assert status["garbage"] > 1000
-        robot.set_joint_angles([30.0] * 8)
-        sent_at = board.now_us()
-        widths = settled_pulses(board, "A0", sent_at, 2)
-    assert all(abs(w - thesis_pulse_us(30.0)) <= TOLERANCE_US for w in widths)
+def test_random_bursts_leave_mode_configuration_and_eeprom_alone(
+    firmware_images, harness, tmp_path
+):
+    # Three seeds x 10 kB of line noise on the emulated board (the PC-compiled parser
+    # takes 150 seeds, tests/firmware/test_vectors_cpp.py); then the board must still
+    # answer, be in host mode, have written nothing to EEPROM, and come up in host mode
+    # at the next power-on.
+    eeprom = tmp_path / "eeprom.bin"
+    elf = firmware_images["master"].elf
+    with start_board(elf, pulses=tmp_path / "a.jsonl", harness=harness, eeprom=eeprom) as first:
+        with SerialRobot(8, first.port) as robot:
+            for seed in (11, 12, 13):
+                garbage = np.random.default_rng(seed).integers(0, 256, 10_000, np.uint8)
+                written_at = first.now_us()
+                robot._serial.write(garbage.tobytes())  # raw bytes: below the driver
+                robot._serial.flush()
+                # 10,000 bytes take 1.74 s on the line (emulated time)
+                wait_for(lambda t=written_at: first.now_us() > t + 1_800_000, timeout_s=60)
+            status = robot.status(timeout_s=10.0)
+            assert status["mode"] == "host", status
+            assert status["bad_frames"] > 50  # noise seen, and dropped
+            assert status["frames"] < 5, status  # nothing random executed but queries
+            # the firmware keeps up with the line: no byte lost in the 2-byte FIFO
+            assert status["overrun"] == 0 and status["rx_dropped"] == 0, status
+            robot.set_joint_angles([30.0] * 8)
+            sent_at = first.now_us()
+            widths = settled_pulses(first, "A0", sent_at, 2)
+            assert all(abs(w - thesis_pulse_us(30.0)) <= TOLERANCE_US for w in widths)
+    assert eeprom.read_bytes() == b"\xff" * 1024  # erased, as it came
+    with start_board(elf, pulses=tmp_path / "b.jsonl", harness=harness, eeprom=eeprom) as again:
+        with SerialRobot(8, again.port) as robot:
+            assert robot.status()["mode"] == "host"
+        trains = pulse_trains(again.events())
+    assert {w for _, w in trains["9"]} <= set(range(1298, 1303))  # centre, no gait
 
 
 def test_emulate_command_prints_port_and_pulses(firmware_images, tmp_path):
@@ -408,7 +432,9 @@ def test_emulate_command_prints_port_and_pulses(firmware_images, tmp_path):
         assert set(info) == {"port", "pulses"}
         assert Path(info["pulses"]) == pulses and info["port"].startswith("/dev/pts/")
         wait_for(lambda: pulses.is_file() and pulses.stat().st_size > 0, timeout_s=5)
-        first = json.loads(pulses.read_text().splitlines()[0])
+        wait_for(lambda: "pulse_us" in pulses.read_text(), timeout_s=5)
+        lines = [json.loads(line) for line in pulses.read_text().splitlines()]
+        first = next(e for e in lines if "pulse_us" in e)
         assert set(first) == {"t_us", "pin", "pulse_us"}
         assert process.poll() is None  # keeps running until killed
     finally:

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import binascii
+
 import pytest
+from cobs import cobs
 
 from hormodular.firmware import protocol
 from hormodular.firmware.errors import SerialLinkError
@@ -28,34 +31,73 @@ def test_encoder_produces_the_vector_bytes(method, args, expected):
     assert protocol.encode(method, args) == expected
 
 
-def test_thesis_examples_byte_for_byte():
-    # Thesis section 4.4: 0x51 0x02 0x32 and 0x52 0x03 0x51 0x02 0x32.
-    assert protocol.set_one(2, 50) == bytes([0x51, 0x02, 0x32])
-    assert protocol.relay(0x51, 0x02, 0x32) == bytes([0x52, 0x03, 0x51, 0x02, 0x32])
+def decoded(frame: bytes) -> bytes:
+    """Command, length, payload and CRC of one frame, by the independent COBS library."""
+    assert frame[0] == 0 and frame[-1] == 0 and 0 not in frame[1:-1]
+    return cobs.decode(frame[1:-1])
+
+
+def test_thesis_examples_inside_version_two_frames():
+    # Thesis section 4.4: 0x51 0x02 0x32 (third joint to 50), relayed to the slave board.
+    body = decoded(protocol.set_one(2, 50))
+    assert body[:-2] == bytes([0x51, 2, 0x02, 0x32])
+    assert int.from_bytes(body[-2:], "little") == binascii.crc_hqx(body[:-2], 0xFFFF)
+    relayed = decoded(protocol.relay(0x51, 0x02, 0x32))
+    assert relayed[:-2] == bytes([0x52, 3, 0x51, 0x02, 0x32])
     # Slave joints are addressed 8..15 on the host and relayed with the local index.
-    assert protocol.set_one(10, 50) == bytes([0x52, 0x03, 0x51, 0x02, 0x32])
+    assert protocol.set_one(10, 50) == protocol.relay(0x51, 0x02, 0x32)
+
+
+def test_crc_is_crc16_ccitt_false():
+    # The catalogue check value of CRC-16/CCITT-FALSE ("123456789" -> 0x29B1).
+    assert protocol.crc16(b"123456789") == 0x29B1
+
+
+def test_motion_and_eeprom_commands_carry_the_confirmation():
+    for frame in (protocol.autonomous(1), protocol.save(1), protocol.select_protocol(1)):
+        assert decoded(frame)[3:7] == b"HMOK"
+
+
+def test_no_frame_contains_the_delimiter_inside():
+    frames = [
+        protocol.set_all(*([0] * 16)),
+        protocol.oscillator(0, 0, 0, 0),
+        protocol.frequency(0),
+        protocol.relay(*([0] * 16)),
+    ]
+    for frames_bytes in frames:
+        for part in frames_bytes.split(b"\x00"):
+            assert b"\x00" not in part
 
 
 def test_every_reply_in_the_vectors_parses():
     replies = [reply for case in CASES for reply in case.replies()]
     identities = [protocol.parse_identity(r) for r in replies if r.startswith("ID ")]
     assert {i.role for i in identities} == {"master", "slave"}
-    assert all(i.protocol == 1 and i.joints == 8 for i in identities)
+    assert all(i.protocol in (1, 2) and i.joints == 8 for i in identities)
+    assert {i.reset for i in identities} >= {"none", "watchdog", "power"}
     statuses = [protocol.parse_status(r) for r in replies if r.startswith("ST ")]
     assert statuses == [
         {
             "frames": 3,
-            "garbage": 1,
+            "bad_frames": 1,
+            "garbage": 0,
             "clamped": 1,
             "timeouts": 0,
             "errors": 0,
             "relay_failed": 0,
+            "framing": 0,
+            "overrun": 0,
+            "rx_dropped": 0,
+            "link_lost": 0,
             "led": 1,
             "mode": "host",
+            "reset": "none",
         }
     ]
     banners = [r for r in replies if r.startswith("Ok!")]
-    assert len(banners) == 2 and all(protocol.BANNER_MARK in b for b in banners)
+    assert len(banners) == 3 and all(protocol.BANNER_MARK in b for b in banners)
+    assert [protocol.banner_reset(b) for b in banners] == ["power", "watchdog", "power"]
 
 
 def test_documented_pulse_mapping_agrees_with_the_vectors():
@@ -103,16 +145,28 @@ def test_encoders_reject_what_the_protocol_cannot_carry():
 
 
 def test_frequency_is_capped_at_ten_hertz():
-    assert protocol.frequency(25.0) == bytes([0x56, 0x10, 0x27])  # 10000 mHz
+    assert decoded(protocol.frequency(25.0))[:4] == bytes([0x56, 2, 0x10, 0x27])  # 10000 mHz
 
 
 def test_wire_time_of_a_full_sixteen_joint_update():
     frame = protocol.set_all(*([90] * 16))
-    assert len(frame) == 9 + 11
-    # 20 bytes * 10 bits / 57600 baud
-    assert protocol.wire_seconds(frame) == pytest.approx(200 / 57600)
+    # master: 00 + COBS(50 08 v0..v7 crc crc) (13) + 00; relay: 00 + COBS(52 09 50 v..) (14) + 00
+    assert len(frame) == 15 + 16
+    # 31 bytes * 10 bits / 57600 baud
+    assert protocol.wire_seconds(frame) == pytest.approx(310 / 57600)
 
 
 def test_parse_identity_rejects_other_lines():
     with pytest.raises(SerialLinkError):
-        protocol.parse_identity("Ok! hormodular-firmware 1.0 master")
+        protocol.parse_identity("Ok! hormodular-firmware 2.0 master reset=power")
+
+
+def test_encoders_reject_bad_modes_and_timeouts():
+    with pytest.raises(SerialLinkError):
+        protocol.autonomous(3)
+    with pytest.raises(SerialLinkError):
+        protocol.select_protocol(2)
+    with pytest.raises(SerialLinkError):
+        protocol.link_timeout(100.0)
+    with pytest.raises(SerialLinkError):
+        protocol.link_timeout(1.0, "fly")

@@ -7,41 +7,69 @@ import time
 from collections.abc import Iterator
 
 import pytest
+from cobs import cobs
 
 from hormodular.controller import RobotInterface
 from hormodular.firmware import protocol
-from hormodular.firmware.errors import SerialLinkError
+from hormodular.firmware.errors import BoardResetError, SerialLinkError
 from hormodular.firmware.serial_robot import OscillatorParameters, SerialRobot
 
-ID_LINE = b"ID hormodular-firmware 1.0 protocol=1 role=master joints=8\r\n"
+ID_LINE = b"ID hormodular-firmware 2.0 protocol=2 role=master joints=8 reset=power\r\n"
+BANNER = b"Ok! hormodular-firmware 2.0 master reset=power\r\n"
+
+
+def frames_in(data: bytes) -> list[bytes]:
+    """Command + payload of every frame in ``data`` (decoded with the cobs library)."""
+    return [cobs.decode(part)[:-2] for part in data.split(b"\x00") if part]
+
+
+def plain(data: bytes) -> list[tuple[int, bytes]]:
+    """``(command, payload)`` of every frame in ``data``."""
+    return [(body[0], body[2:]) for body in frames_in(data)]
 
 
 class FakeBoard:
     """A pyserial-like port that answers like the firmware and records what it got."""
 
-    def __init__(self, *, banner: bool = True, role: str = "master"):
+    def __init__(self, *, banner: bool = True, role: str = "master", relay_failed=0):
         self.written = bytearray()
-        self.lines: list[bytes] = [b"Ok! hormodular-firmware 1.0 master\r\n"] if banner else []
+        self.lines: list[bytes] = [BANNER] if banner else []
         self.role = role
         self.closed = False
+        self.relay_failed = relay_failed  # int, or a list: one value per status request
 
     def write(self, data: bytes) -> int:
         self.written += data
-        if data == protocol.identify():
-            self.lines.append(ID_LINE.replace(b"master", self.role.encode()))
-        elif data == protocol.status():
-            self.lines.append(
-                b"ST frames=1 garbage=0 clamped=0 timeouts=0 errors=0 "
-                b"relay_failed=0 led=0 mode=host\r\n"
-            )
-        elif data[0] in (
-            protocol.OSCILLATOR,
-            protocol.FREQUENCY,
-            protocol.AUTONOMOUS,
-            protocol.SAVE,
-        ):
-            self.lines.append(b"OK\r\n")
+        for command, _ in plain(data):
+            if command == protocol.IDENTIFY:
+                self.lines.append(ID_LINE.replace(b"master", self.role.encode()))
+            elif command == protocol.STATUS:
+                failed = self.relay_failed
+                if isinstance(failed, list):
+                    failed = failed.pop(0) if len(failed) > 1 else failed[0]
+                self.lines.append(
+                    f"ST frames=1 bad_frames=0 relay_failed={failed} led=0 mode=host "
+                    "reset=power\r\n".encode()
+                )
+            elif command in (
+                protocol.OSCILLATOR,
+                protocol.FREQUENCY,
+                protocol.AUTONOMOUS,
+                protocol.SAVE,
+                protocol.LINK_TIMEOUT,
+            ):
+                self.lines.append(b"OK\r\n")
         return len(data)
+
+    @property
+    def in_waiting(self) -> int:
+        return len(self.lines[0]) if self.lines else 0
+
+    def read(self, size: int) -> bytes:
+        line = self.lines.pop(0)
+        if size < len(line):
+            self.lines.insert(0, line[size:])
+        return line[:size]
 
     def readline(self) -> bytes:
         if self.lines:
@@ -103,7 +131,7 @@ def test_thesis_firmware_banner_without_identify_is_named():
 
 def test_reply_lines_arriving_in_pieces_are_joined():
     board = FakeBoard(banner=False)
-    pieces = [b"ID hormodular-fir", b"mware 1.0 protocol=1 ", b"role=master joints=8\r\n"]
+    pieces = [b"ID hormodular-fir", b"mware 2.0 protocol=2 ", b"role=master joints=8\r\n"]
     board.write = lambda data: board.lines.extend(pieces) or len(data)
     with robot_on(board) as robot:
         assert robot.identity.joints == 8
@@ -120,7 +148,7 @@ def test_angles_map_to_servo_degrees_with_clamping():
         board.written.clear()
         robot.set_joint_angles([-120.0, 0.0, 45.4])
         # -120 clamps to -90 -> 0; 0 -> 90; 45.4 -> 135; joints 3..7 keep (0xFF)
-        assert bytes(board.written) == bytes([0x50, 0, 90, 135, 255, 255, 255, 255, 255])
+        assert plain(bytes(board.written)) == [(0x50, bytes([0, 90, 135, 255, 255, 255, 255, 255]))]
         assert robot.joint_angles() == [-90.0, 0.0, 45.0]
 
 
@@ -129,9 +157,10 @@ def test_eleven_joints_relay_the_slave_part_with_the_offset():
     with robot_on(board, joints=11) as robot:
         board.written.clear()
         robot.set_joint_angles([0.0] * 8 + [-80.0, 0.0, 90.0])
-        assert bytes(board.written) == bytes(
-            [0x50, *[90] * 8, 0x52, 9, 0x50, 10, 90, 180, *[255] * 5]
-        )
+        assert plain(bytes(board.written)) == [
+            (0x50, bytes([90] * 8)),
+            (0x52, bytes([0x50, 10, 90, 180, *[255] * 5])),
+        ]
 
 
 def test_updates_faster_than_the_rate_limit_collapse_to_the_latest():
@@ -144,9 +173,9 @@ def test_updates_faster_than_the_rate_limit_collapse_to_the_latest():
         assert robot.frames_sent == 1  # the handshake is not counted
         assert robot.updates_dropped == 48
         robot.advance(0.06)  # ...which leaves once the link is free again (0.05 s)
-        frames = bytes(board.written)
-        assert frames.count(bytes([0x50])) == 2
-        assert frames.endswith(bytes([0x50, 90 + 49, 90, *[255] * 6]))
+        frames = plain(bytes(board.written))
+        assert len(frames) == 2
+        assert frames[-1] == (0x50, bytes([90 + 49, 90, *[255] * 6]))
 
 
 def test_advance_keeps_wall_time():
@@ -163,7 +192,7 @@ def test_set_one_joint_and_led():
         board.written.clear()
         robot.set_joint(2, -40.0)
         robot.toggle_led()
-        assert bytes(board.written) == bytes([0x51, 2, 50, 0x5F])
+        assert plain(bytes(board.written)) == [(0x51, bytes([2, 50])), (0x5F, b"")]
 
 
 def test_autonomous_upload_sends_the_oscillators_and_starts():
@@ -177,8 +206,52 @@ def test_autonomous_upload_sends_the_oscillators_and_starts():
             protocol.oscillator(0, 45, 0, 90)
             + protocol.oscillator(1, 30, -10, 0)
             + protocol.frequency(1.0)
-            + protocol.autonomous(True)
+            + protocol.autonomous(1)
         )
+
+
+def test_upload_to_two_boards_relays_the_slave_part_and_keeps_it_in_phase():
+    board = FakeBoard()
+    oscillators = [OscillatorParameters(10.0 * i, 0.0, 0.0) for i in range(9)]
+    with robot_on(board, joints=9) as robot:
+        board.written.clear()
+        robot.upload_autonomous(oscillators, 1.0)
+    frames = frames_in(bytes(board.written))
+    relays = [f[2:] for f in frames if f[0] == protocol.RELAY]
+    assert relays[0] == protocol.unframed(protocol.oscillator(0, 80.0, 0.0, 0.0))
+    assert relays[-1] == bytes([protocol.AUTONOMOUS, 1]) + protocol.CONFIRM
+    # the master starts last, in mode 2 (phase messages to the slave)
+    assert frames[-2] == bytes([protocol.AUTONOMOUS, 5, 2]) + protocol.CONFIRM
+
+
+def test_upload_fails_when_a_relay_to_the_slave_fails():
+    # relay_failed: 0 before the upload, 2 after the slave's part: nothing is started.
+    board = FakeBoard(relay_failed=[0, 2])
+    oscillators = [OscillatorParameters(10.0, 0.0, 0.0)] * 9
+    with robot_on(board, joints=9) as robot:
+        with pytest.raises(SerialLinkError, match="2 relay"):
+            robot.upload_autonomous(oscillators, 1.0)
+    assert protocol.AUTONOMOUS not in [f[0] for f in frames_in(bytes(board.written))]
+
+
+def test_an_unexpected_banner_is_a_board_reset():
+    board = FakeBoard()
+    with robot_on(board) as robot:
+        robot.set_joint_angles([0.0] * 8)
+        board.lines.append(b"Ok! hormodular-firmware 2.0 master reset=watchdog\r\n")
+        with pytest.raises(BoardResetError, match="reset=watchdog"):
+            robot.advance(0.02)
+        assert robot.resets == ["watchdog"]
+
+
+def test_a_board_with_protocol_one_is_named():
+    board = FakeBoard(banner=False)
+    board.write = lambda data: (
+        board.lines.append(b"ID hormodular-firmware 1.0 protocol=1 role=master joints=8\r\n")
+        or len(data)
+    )
+    with pytest.raises(SerialLinkError, match="protocol 1"):
+        robot_on(board).start()
 
 
 def test_wrong_joint_count_is_rejected():
