@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hormodular.firmware import protocol
 from hormodular.firmware.emulator import pulse_trains, read_events, start_board, wait_for
 from hormodular.firmware.serial_robot import OscillatorParameters, SerialRobot
 
@@ -539,3 +540,46 @@ def test_uart_runs_57600_baud_within_one_percent_with_u2x(board):
     assert abs(baud / 57600 - 1) < 0.01, baud
     assert registers["UCSR0B"] & 0x18 == 0x18  # receiver and transmitter on
     assert registers["UCSR0C"] & 0x06 == 0x06  # 8 data bits
+
+
+def test_every_pulse_on_both_boards_is_exact_under_full_serial_and_i2c_load(
+    firmware_images, harness, tmp_path
+):
+    # 16 joints streamed back to back (the line 100 % busy, every update relayed over
+    # I2C to the slave) for 1,000 servo frames: every pulse on all 16 pins within 2 us
+    # of a commanded width and every frame 20,000 +- 2 us. (Before the lean I2C
+    # interrupt, 11 of 1,080 slave pulses were 26-60 us off.) --fast: the emulated
+    # clock runs as fast as the machine allows; the pty paces the stream at 57600 baud.
+    commands = [[20 + 10 * ((block + j) % 15) for j in range(16)] for block in range(14)]
+    updates_per_command = 270  # 270 x 31 bytes = 1.45 s per command
+    stream = b"".join(
+        protocol.set_all(*degrees) for degrees in commands for _ in range(updates_per_command)
+    )
+    with (
+        start_board(
+            firmware_images["master"].elf,
+            slave_elf=firmware_images["slave"].elf,
+            pulses=tmp_path / "load.jsonl",
+            harness=harness,
+            realtime=False,
+        ) as pair,
+        SerialRobot(16, pair.port, handshake_timeout_s=20) as robot,
+    ):
+        start_us = pair.now_us()
+        robot._serial.write(stream)  # blocks while the emulated line takes it
+        robot._serial.flush()
+        status = robot.status(timeout_s=20)
+        trains = pulse_trains(pair.events())
+    assert status["relay_failed"] == 0 and status["bad_frames"] == 0, status
+    assert status["overrun"] == 0, status
+    pins = [*SERVO_PINS, *(f"slave:{p}" for p in SERVO_PINS)]
+    for index, pin in enumerate(pins):
+        train = [(t, w) for t, w in trains[pin] if t > start_us + 100_000]
+        assert len(train) >= 1000, (pin, len(train))
+        allowed = np.array(sorted({300 + c[index] * 2000 / 180 for c in commands}))
+        widths = np.array([w for _, w in train], float)
+        error = np.min(np.abs(widths[:, None] - allowed[None, :]), axis=1)
+        assert error.max() <= 2.0, (pin, widths[error.argmax()], error.max())
+        if pin in ("8", "slave:8"):
+            periods = np.diff([t for t, _ in train])
+            assert np.all(np.abs(periods - 20_000) <= 2), (pin, periods.min(), periods.max())
