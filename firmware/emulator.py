@@ -162,8 +162,11 @@ def harness_command(
     eeprom: Path | None = None,
     slave_eeprom: Path | None = None,
     harness: Path | None = None,
+    stats: Path | None = None,
+    i2c_stretch_us: int = 0,
+    i2c_hang_after: int | None = None,
 ) -> list[str]:
-    """The command line that runs the harness."""
+    """The command line that runs the harness (``stats``: the instrumented run's JSON)."""
     command = [str(harness or build_harness()), "--elf", str(elf), "--pulses", str(pulses)]
     if slave_elf is not None:
         command += ["--slave-elf", str(slave_elf)]
@@ -177,6 +180,12 @@ def harness_command(
         command += ["--eeprom", str(eeprom)]
     if slave_eeprom is not None:
         command += ["--slave-eeprom", str(slave_eeprom)]
+    if stats is not None:
+        command += ["--stats", str(stats)]
+    if i2c_stretch_us:
+        command += ["--i2c-stretch-us", str(i2c_stretch_us)]
+    if i2c_hang_after is not None:
+        command += ["--i2c-hang-after", str(i2c_hang_after)]
     return command
 
 
@@ -191,8 +200,16 @@ def start_board(
     eeprom: Path | None = None,
     slave_eeprom: Path | None = None,
     harness: Path | None = None,
+    stats: Path | None = None,
+    i2c_stretch_us: int = 0,
+    i2c_hang_after: int | None = None,
 ) -> EmulatedBoard:
     """Start the harness on ``elf`` and wait for its ready line.
+
+    ``i2c_stretch_us`` / ``i2c_hang_after``: the recording I2C device stretches every
+    byte, or holds SCL from its N-th transaction on until the master's bus recovery.
+    ``stats``: instrumented run (interrupt handler lengths, interrupts-off spans,
+    lowest stack pointer), written as JSON to that file when the board stops.
 
     Raises:
         FirmwareError: the harness exits or stays silent for ``ready_timeout_s``.
@@ -210,6 +227,9 @@ def start_board(
         eeprom=eeprom,
         slave_eeprom=slave_eeprom,
         harness=harness,
+        stats=stats,
+        i2c_stretch_us=i2c_stretch_us,
+        i2c_hang_after=i2c_hang_after,
     )
     process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
     assert process.stdout is not None

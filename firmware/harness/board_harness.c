@@ -16,10 +16,18 @@
  *   "level"} lines, I2C writes seen on the bus {"t_us", "i2c_addr", "bytes": [...]}.
  * - I2C: with --slave-elf the two emulated boards share the bus; without it a recording
  *   device at address 2 acknowledges the master's relays (--no-i2c-device: nobody does).
+ *   --i2c-stretch-us US: the device stretches the clock by US before every byte
+ *   completes; --i2c-hang-after N: after N transactions it holds SCL low (the master
+ *   never completes a byte) until the master clocks SCL nine times by hand (bus
+ *   recovery), which the harness reports as {"t_us", "i2c_recovered": clocks}.
  * - The simulation is paced to wall-clock time (--fast: as fast as possible).
  * - --eeprom FILE: the master's EEPROM is read from FILE at start (if it exists) and
  *   written back at exit, so a saved autonomous gait survives a restart
  *   (--slave-eeprom FILE: the same for the slave board).
+ * - --stats FILE: instrumented run; at exit FILE gets, per board, every interrupt
+ *   handler's count and longest/mean length, the longest span with interrupts off
+ *   (global I flag clear, handlers included), the lowest stack pointer and the share
+ *   of cycles spent in interrupt handlers (JSON).
  * - When ready it prints one line {"port": "/dev/pts/N", "pulses": FILE} (plus
  *   "slave_port") on stdout (--text: a sentence) and runs until SIGINT/SIGTERM.
  *
@@ -284,6 +292,17 @@ typedef struct {
   uint64_t next_delivery;
   avr_int_vector_t* slave_vector;
   int event_in_service;
+  /* misbehaving device (recording device only) */
+  uint64_t stretch_cycles;
+  long hang_after; /* -1: never */
+  long transactions;
+  int hold_pending; /* the next TWI state timer is to be held back */
+  int holding;      /* SCL held low: the master's TWI never completes */
+  int scl_level;
+  int recovery_clocks;
+  void* twi; /* the master's TWI module, the param of its state timer */
+  avr_int_vector_t* master_vector;
+  uint8_t held_status;
 } i2c_bus_t;
 
 /* The slave side of the bus is played by this harness, not by simavr's TWI model:
@@ -391,7 +410,19 @@ static void i2c_master_hook(struct avr_irq_t* irq, uint32_t value, void* param) 
     i2c_flush(bus);
     const uint8_t address = v.u.twi.addr >> 1;
     const int is_write = (v.u.twi.addr & 1u) == 0u;
+    if (!bus->slave && bus->device_present && bus->hang_after >= 0 &&
+        bus->transactions++ >= bus->hang_after) {
+      bus->holding = 1; /* SCL held from the address byte on: no ACK, no TWINT */
+      bus->recovery_clocks = 0;
+      bus->hold_pending = 1;
+      return;
+    }
+    if (bus->holding) {
+      bus->hold_pending = 1;
+      return;
+    }
     if (address == SLAVE_ADDRESS && is_write && (bus->device_present || bus->slave)) {
+      bus->hold_pending = bus->stretch_cycles > 0;
       bus->selected = 1;
       bus->length = 0;
       avr_raise_irq(bus->master_in, avr_twi_irq_msg(TWI_COND_ACK, v.u.twi.addr, 1));
@@ -401,6 +432,7 @@ static void i2c_master_hook(struct avr_irq_t* irq, uint32_t value, void* param) 
     }
   }
   if ((msg & TWI_COND_WRITE) && bus->selected) {
+    bus->hold_pending = bus->stretch_cycles > 0;
     if (bus->length < sizeof(bus->bytes)) {
       bus->bytes[bus->length++] = v.u.twi.data;
     }
@@ -411,16 +443,94 @@ static void i2c_master_hook(struct avr_irq_t* irq, uint32_t value, void* param) 
   }
 }
 
+static avr_cycle_count_t i2c_release(avr_t* avr, avr_cycle_count_t when, void* param) {
+  (void)when;
+  i2c_bus_t* bus = (i2c_bus_t*)param;
+  avr->data[REG_TWSR] = bus->held_status;
+  avr_raise_interrupt(avr, bus->master_vector);
+  return 0;
+}
+
+/* Hold back (or delay) the master TWI's pending state change: the byte does not
+ * complete while the device stretches or holds SCL. Called after each master step. */
+static void i2c_apply_hold(i2c_bus_t* bus) {
+  if (!bus->hold_pending || !bus->twi) {
+    return;
+  }
+  bus->hold_pending = 0;
+  avr_t* avr = bus->master;
+  for (avr_cycle_timer_slot_t* slot = avr->cycle_timers.timer; slot; slot = slot->next) {
+    if (slot->param != bus->twi) {
+      continue;
+    }
+    avr_cycle_timer_t timer = slot->timer;
+    const avr_cycle_count_t when = slot->when;
+    avr_cycle_timer_cancel(avr, timer, bus->twi);
+    if (!bus->holding) { /* stretch: complete later */
+      const avr_cycle_count_t now = avr->cycle;
+      avr_cycle_timer_register(avr, (when > now ? when - now : 0) + bus->stretch_cycles, timer,
+                               bus->twi);
+    }
+    return;
+  }
+  /* simavr completes some steps at once (a data byte written before TWINT is cleared
+   * is "sent" with no delay): take the new state back before the CPU sees it. */
+  avr_int_vector_t* vector = bus->master_vector;
+  if (!vector) {
+    return;
+  }
+  bus->held_status = avr->data[REG_TWSR];
+  avr_clear_interrupt(avr, vector);
+  avr->data[REG_TWSR] = (uint8_t)((bus->held_status & 0x03u) | 0xF8u);
+  if (!bus->holding) {
+    avr_cycle_timer_register(avr, bus->stretch_cycles, i2c_release, bus);
+  }
+}
+
+/* SCL (PC5) as the master drives it by hand while its TWI is off: nine clocks free us. */
+static void i2c_scl_hook(struct avr_irq_t* irq, uint32_t value, void* param) {
+  (void)irq;
+  i2c_bus_t* bus = (i2c_bus_t*)param;
+  const int level = value ? 1 : 0;
+  if (bus->holding && bus->scl_level && !level && !(bus->master->data[REG_TWCR] & 0x04)) {
+    if (++bus->recovery_clocks == 9) {
+      bus->holding = 0;
+      bus->hang_after = -1; /* it hangs once */
+      fprintf(g_events, "{\"t_us\": %llu, \"i2c_recovered\": %d}\n",
+              (unsigned long long)cycles_to_us(bus->master, bus->master->cycle),
+              bus->recovery_clocks);
+    }
+  }
+  bus->scl_level = level;
+}
+
 static void i2c_trace_hook(struct avr_irq_t* irq, uint32_t value, void* param) {
   fprintf(stderr, "i2c slave %s %08x\n", (const char*)param, value);
   (void)irq;
 }
 
-static void i2c_init(i2c_bus_t* bus, avr_t* master, avr_t* slave, int device_present) {
+static void i2c_init(i2c_bus_t* bus, avr_t* master, avr_t* slave, int device_present,
+                     uint32_t stretch_us, long hang_after) {
   memset(bus, 0, sizeof(*bus));
   bus->master = master;
   bus->slave = slave;
   bus->device_present = device_present;
+  bus->stretch_cycles = (uint64_t)stretch_us * (master->frequency / 1000000u);
+  bus->hang_after = hang_after;
+  bus->scl_level = 1;
+  for (avr_io_t* io = master->io_port; io; io = io->next) {
+    if (io->kind && !strcmp(io->kind, "twi")) {
+      bus->twi = io;
+    }
+  }
+  for (int i = 0; i < master->interrupts.vector_count; ++i) {
+    if (master->interrupts.vector[i] &&
+        master->interrupts.vector[i]->vector == TWI_VECTOR_NUMBER) {
+      bus->master_vector = master->interrupts.vector[i];
+    }
+  }
+  avr_irq_register_notify(avr_io_getirq(master, AVR_IOCTL_IOPORT_GETIRQ('C'), 5), i2c_scl_hook,
+                          bus);
   bus->master_in = avr_io_getirq(master, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT);
   avr_irq_register_notify(avr_io_getirq(master, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT),
                           i2c_master_hook, bus);
@@ -438,6 +548,97 @@ static void i2c_init(i2c_bus_t* bus, avr_t* master, avr_t* slave, int device_pre
                               i2c_trace_hook, "status");
     }
   }
+}
+
+/* ---- instrumentation: interrupt handlers, interrupts-off spans, stack --------------- */
+
+#define VECTORS 26 /* ATmega328P */
+
+typedef struct {
+  avr_t* avr;
+  uint64_t off_since; /* cycle the I flag was cleared, when clear */
+  int off;
+  uint64_t max_off;
+  uint16_t max_off_pc; /* word address where the longest span began */
+  uint16_t off_pc;
+  uint8_t depth;
+  int vector;
+  uint64_t isr_since;
+  uint64_t isr_count[VECTORS], isr_max[VECTORS], isr_total[VECTORS];
+  uint16_t min_sp;
+  uint64_t start_cycle;
+  int armed;
+} stats_t;
+
+static void stats_init(stats_t* st, avr_t* avr) {
+  memset(st, 0, sizeof(*st));
+  st->avr = avr;
+  st->min_sp = 0xFFFF;
+  st->vector = -1;
+}
+
+/* After every instruction of this board. */
+static void stats_step(stats_t* st) {
+  avr_t* avr = st->avr;
+  const uint64_t now = avr->cycle;
+  const int interrupts_on = avr->sreg[S_I] != 0;
+  if (!st->armed) {
+    /* the reset and setup phase before the first sei is not counted */
+    st->armed = interrupts_on;
+    st->start_cycle = now;
+    return;
+  }
+  if (!interrupts_on && !st->off) {
+    st->off = 1;
+    st->off_since = now;
+    st->off_pc = (uint16_t)(avr->pc / 2);
+  } else if (interrupts_on && st->off) {
+    st->off = 0;
+    if (now - st->off_since > st->max_off) {
+      st->max_off = now - st->off_since;
+      st->max_off_pc = st->off_pc;
+    }
+  }
+  const uint8_t depth = avr->interrupts.running_ptr;
+  if (depth > st->depth && depth > 0) {
+    st->vector = avr->interrupts.running[depth - 1]->vector;
+    st->isr_since = now;
+  } else if (depth < st->depth && st->vector >= 0 && st->vector < VECTORS) {
+    const uint64_t length = now - st->isr_since;
+    st->isr_count[st->vector]++;
+    st->isr_total[st->vector] += length;
+    if (length > st->isr_max[st->vector]) {
+      st->isr_max[st->vector] = length;
+    }
+    st->vector = -1;
+  }
+  st->depth = depth;
+  const uint16_t sp = (uint16_t)(avr->data[R_SPL] | (avr->data[R_SPH] << 8));
+  if (sp < st->min_sp && sp >= 0x100) {
+    st->min_sp = sp;
+  }
+}
+
+static void stats_write(FILE* file, const char* name, stats_t* st) {
+  uint64_t in_isr = 0;
+  fprintf(file, "\"%s\": {\"cycles\": %llu, \"isr\": {", name,
+          (unsigned long long)(st->avr->cycle - st->start_cycle));
+  int first = 1;
+  for (int v = 0; v < VECTORS; ++v) {
+    if (!st->isr_count[v]) {
+      continue;
+    }
+    in_isr += st->isr_total[v];
+    fprintf(file, "%s\"%d\": {\"count\": %llu, \"max_cycles\": %llu, \"mean_cycles\": %.1f}",
+            first ? "" : ", ", v, (unsigned long long)st->isr_count[v],
+            (unsigned long long)st->isr_max[v], (double)st->isr_total[v] / st->isr_count[v]);
+    first = 0;
+  }
+  fprintf(file,
+          "}, \"isr_cycles\": %llu, \"max_interrupts_off_cycles\": %llu, "
+          "\"max_interrupts_off_word_address\": %u, \"min_sp\": %u}",
+          (unsigned long long)in_isr, (unsigned long long)st->max_off, st->max_off_pc,
+          st->min_sp);
 }
 
 /* ---- EEPROM write time ---------------------------------------------------------- */
@@ -547,7 +748,8 @@ static void usage(void) {
   fprintf(stderr,
           "usage: board_harness --elf MASTER.elf --pulses FILE [--slave-elf SLAVE.elf]\n"
           "                     [--no-i2c-device] [--eeprom FILE] [--slave-eeprom FILE]\n"
-          "                     [--fast] [--text]\n"
+          "                     [--fast] [--text] [--stats FILE]\n"
+          "                     [--i2c-stretch-us US] [--i2c-hang-after N]\n"
           "                     [--trace-i2c]\n");
 }
 
@@ -560,6 +762,9 @@ int main(int argc, char** argv) {
   int text = 0;
   const char* eeprom = NULL;
   const char* slave_eeprom = NULL;
+  const char* stats_path = NULL;
+  uint32_t stretch_us = 0;
+  long hang_after = -1;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--elf") && i + 1 < argc) {
       elf = argv[++i];
@@ -571,6 +776,12 @@ int main(int argc, char** argv) {
       device_present = 0;
     } else if (!strcmp(argv[i], "--eeprom") && i + 1 < argc) {
       eeprom = argv[++i];
+    } else if (!strcmp(argv[i], "--i2c-stretch-us") && i + 1 < argc) {
+      stretch_us = (uint32_t)strtoul(argv[++i], NULL, 10);
+    } else if (!strcmp(argv[i], "--i2c-hang-after") && i + 1 < argc) {
+      hang_after = strtol(argv[++i], NULL, 10);
+    } else if (!strcmp(argv[i], "--stats") && i + 1 < argc) {
+      stats_path = argv[++i];
     } else if (!strcmp(argv[i], "--slave-eeprom") && i + 1 < argc) {
       slave_eeprom = argv[++i];
     } else if (!strcmp(argv[i], "--text")) {
@@ -608,6 +819,11 @@ int main(int argc, char** argv) {
   if (slave && slave_eeprom) {
     eeprom_load(slave, slave_eeprom);
   }
+  static stats_t master_stats, slave_stats;
+  stats_init(&master_stats, master);
+  if (slave) {
+    stats_init(&slave_stats, slave);
+  }
   static eeprom_timing_t master_eeprom_timing, slave_eeprom_timing;
   eeprom_timing_init(&master_eeprom_timing, master);
   if (slave) {
@@ -626,7 +842,7 @@ int main(int argc, char** argv) {
   if (slave) {
     watch_pins(slave, slave_pins, "slave:");
   }
-  i2c_init(&bus, master, slave, device_present);
+  i2c_init(&bus, master, slave, device_present, stretch_us, hang_after);
 
   struct sigaction action;
   memset(&action, 0, sizeof(action));
@@ -655,6 +871,12 @@ int main(int argc, char** argv) {
   while (!g_stop) {
     avr_t* next = (slave && slave->cycle < master->cycle) ? slave : master;
     const int state = avr_run(next);
+    if (stats_path) {
+      stats_step(next == master ? &master_stats : &slave_stats);
+    }
+    if (next == master) {
+      i2c_apply_hold(&bus);
+    }
     if (slave) {
       i2c_deliver(&bus);
     }
@@ -678,6 +900,19 @@ int main(int argc, char** argv) {
           nanosleep(&pause, NULL);
         }
       }
+    }
+  }
+  if (stats_path) {
+    FILE* file = fopen(stats_path, "w");
+    if (file) {
+      fprintf(file, "{");
+      stats_write(file, "master", &master_stats);
+      if (slave) {
+        fprintf(file, ", ");
+        stats_write(file, "slave", &slave_stats);
+      }
+      fprintf(file, "}\n");
+      fclose(file);
     }
   }
   if (eeprom) {

@@ -583,3 +583,67 @@ def test_every_pulse_on_both_boards_is_exact_under_full_serial_and_i2c_load(
         if pin in ("8", "slave:8"):
             periods = np.diff([t for t, _ in train])
             assert np.all(np.abs(periods - 20_000) <= 2), (pin, periods.min(), periods.max())
+
+
+def exact_pulses(trains, pins, widths_us, after_us) -> None:
+    """Every pulse on ``pins`` after ``after_us`` within 2 us of its commanded width."""
+    for pin, width in zip(pins, widths_us, strict=True):
+        seen = [w for t, w in trains[pin] if t > after_us]
+        assert seen and all(abs(w - width) <= 2 for w in seen), (pin, sorted(set(seen)))
+
+
+def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
+    firmware_images, harness, tmp_path
+):
+    # The device holds SCL from the first relay on: the master gives up after 3 ms,
+    # clocks the bus free (9 clocks), counts relay_failed and the next relay goes through.
+    with (
+        start_board(
+            firmware_images["master"].elf,
+            pulses=tmp_path / "hang.jsonl",
+            harness=harness,
+            i2c_hang_after=0,
+        ) as board,
+        SerialRobot(9, board.port) as robot,
+    ):
+        robot.set_joint_angles([10.0] * 9)
+        sent_at = board.now_us()
+        wait_for(lambda: any("i2c_recovered" in e for e in board.events()), timeout_s=10)
+        assert robot.status()["relay_failed"] == 1
+        robot.set_joint_angles([20.0] * 9)
+        wait_for(lambda: any("i2c_addr" in e for e in board.events()), timeout_s=10)
+        status = robot.status()
+        wait_for(lambda: board.now_us() > sent_at + 200_000, timeout_s=10)
+        trains = pulse_trains(board.events())
+    assert status["relay_failed"] == 1  # the relay after the recovery was acknowledged
+    (recovered,) = [e for e in board.events() if "i2c_recovered" in e]
+    assert recovered["i2c_recovered"] == 9
+    relayed = [e["bytes"] for e in board.events() if "i2c_addr" in e]
+    assert relayed == [[0x50, 110, *[255] * 7]]
+    # No pulse was stretched: until the second update every pin shows 10 deg exactly.
+    settled = sent_at + 40_000
+    second = min(t for t, w in trains["8"] if abs(w - thesis_pulse_us(20.0)) <= 2)
+    trimmed = {pin: [(t, w) for t, w in train if t < second] for pin, train in trains.items()}
+    exact_pulses(trimmed, SERVO_PINS, [thesis_pulse_us(10.0)] * 8, settled)
+
+
+def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harness, tmp_path):
+    with (
+        start_board(
+            firmware_images["master"].elf,
+            pulses=tmp_path / "stretch.jsonl",
+            harness=harness,
+            i2c_stretch_us=150,  # 9 bytes x (90 + 150) us = 2.2 ms, inside the 3 ms limit
+        ) as board,
+        SerialRobot(9, board.port) as robot,
+    ):
+        for angle in (10.0, 20.0, 30.0):
+            robot.set_joint_angles([angle] * 9)
+            robot.advance(0.05)
+        status = robot.status()
+        sent_at = board.now_us()
+        wait_for(lambda: board.now_us() > sent_at + 100_000, timeout_s=10)
+        trains = pulse_trains(board.events())
+    assert status["relay_failed"] == 0
+    assert len([e for e in board.events() if "i2c_addr" in e]) == 3
+    exact_pulses(trains, SERVO_PINS, [thesis_pulse_us(30.0)] * 8, sent_at)
