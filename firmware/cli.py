@@ -58,6 +58,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--frequency", type=float, help="oscillator Hz (default: bundled table)")
     run.add_argument("--time", type=float, default=10.0, help="seconds to run (default 10)")
     run.add_argument("--step", type=float, default=0.02, help="joint update period, s")
+    run.add_argument(
+        "--link-timeout",
+        type=float,
+        metavar="S",
+        help="the board centres every joint when the host is silent for S s (e.g. it crashed)",
+    )
     run.add_argument("--json", action="store_true", help="print a JSON summary")
     run.set_defaults(func=run_robot)
     upload = robot_commands.add_parser(
@@ -221,6 +227,8 @@ def run_robot(args: argparse.Namespace) -> int:
         summary.update(mode="hormone", protocol=protocol)
     interface = SerialRobot(robot.joint_count, args.port)
     with interface:
+        if args.link_timeout is not None:
+            interface.set_link_timeout(args.link_timeout, "centre")
         if oscillators is not None:
             run_open_loop(interface, oscillators, args.time, t_step=args.step)
         else:
@@ -243,6 +251,13 @@ def run_robot(args: argparse.Namespace) -> int:
             frames_sent=interface.frames_sent,
             updates_dropped=interface.updates_dropped,
             board=interface.status(),
+        )
+    failed = summary["board"].get("relay_failed", 0)  # type: ignore[union-attr]
+    if failed:
+        print(
+            f"warning: {failed} relay(s) to the slave board failed (joints 8.. did not all "
+            "move): is the slave connected and powered?",
+            file=sys.stderr,
         )
     if args.json:
         print(json.dumps(summary))

@@ -647,3 +647,42 @@ def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harnes
     assert status["relay_failed"] == 0
     assert len([e for e in board.events() if "i2c_addr" in e]) == 3
     exact_pulses(trains, SERVO_PINS, [thesis_pulse_us(30.0)] * 8, sent_at)
+
+
+def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board):
+    gait = resources.files("hormodular.controller") / "data" / "gait-MultiDof-7-tripod.txt"
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hormodular.cli",
+            "robot",
+            "run",
+            "MultiDof-7-tripod",
+            "--port",
+            board.port,
+            "--gait",
+            str(gait),
+            "--time",
+            "1",
+            "--link-timeout",
+            "0.3",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    gone_us = board.now_us()
+    wait_for(lambda: board.now_us() > gone_us + 600_000, timeout_s=10)
+    trains = pulse_trains(board.events())
+    moving = [w for t, w in trains["9"] if t < gone_us]
+    assert max(moving) - min(moving) > 100  # the gait ran
+    # 0.3 s after the last frame every joint is back at the centre (servo 90 deg).
+    for pin in SERVO_PINS:
+        after = [w for t, w in trains[pin] if t > gone_us + 400_000]
+        assert after and all(abs(w - 1300) <= 2 for w in after), (pin, set(after))
+    with SerialRobot(7, board.port) as robot:
+        assert robot.status()["link_lost"] == 1
