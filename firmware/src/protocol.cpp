@@ -89,29 +89,18 @@ int16_t read_int16(const uint8_t* bytes) {
 }  // namespace
 
 int8_t payload_length(uint8_t command) {
-  switch (command) {
-    case kSetAll:
-      return kJointsPerBoard;
-    case kSetOne:
-      return 2;
-    case kRelay:
-      return 1;
-    case kOscillator:
-      return 7;
-    case kFrequency:
-      return 2;
-    case kAutonomous:
-    case kSave:
-      return 1;
-    default:
-      break;
+  if ((command & 0xF0u) != 0x50u) {
+    return -1;
   }
-  // Every other byte of the command range (identify, status, LED and the unassigned
-  // 0x59..0x5E) is a frame of its own; unassigned ones count as errors when executed.
-  if ((command & 0xF0u) == 0x50u) {
-    return 0;
+  if (command == kRelay) {
+    return 1;  // the length byte; the parser then adds the message
   }
-  return -1;
+  if (command == kSetAll || command == kSetOne) {
+    return frame_payload_length(command);
+  }
+  // Queries and the LED; the other commands do not exist in version 1 and are a
+  // frame of their own, rejected when executed.
+  return 0;
 }
 
 int8_t frame_payload_length(uint8_t command) {

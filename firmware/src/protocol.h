@@ -58,8 +58,8 @@ enum Role : uint8_t { kMaster = 0, kSlave = 1 };
 
 enum LinkAction : uint8_t { kHold = 0, kCentre = 1, kLimp = 2 };
 
-// v1 payload length of a command, or -1 for a byte that is no command.
-// The relay command's length is 1 here; the parser extends it by its length byte.
+// v1 payload length of a command (0x50 8, 0x51 2, 0x52 1 + its length byte, every
+// other 0x5X 0), or -1 for a byte that is no command.
 int8_t payload_length(uint8_t command);
 
 // v2 payload length of a command: exact for all but the relay (1..16); -1 unknown.

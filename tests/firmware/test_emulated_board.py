@@ -32,6 +32,43 @@ def thesis_pulse_us(joint_deg: float) -> float:
     return 300.0 + servo * 2000.0 / 180.0
 
 
+def robot_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    """``hormodular robot ARGS --json``, its output captured."""
+    return subprocess.run(
+        [sys.executable, "-m", "hormodular.cli", "robot", *args, "--json"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+
+
+TRIPOD_GAIT = str(resources.files("hormodular.controller") / "data" / "gait-MultiDof-7-tripod.txt")
+
+
+def tripod_run(board, seconds: float, *options: str) -> subprocess.CompletedProcess[str]:
+    """``hormodular robot run MultiDof-7-tripod`` on the board for ``seconds``."""
+    return robot_cli(
+        "run", "MultiDof-7-tripod", "--port", board.port, "--time", str(seconds), *options
+    )
+
+
+def start_master(firmware_images, harness, pulses: Path, **options):
+    """One master board (options: the I2C device's behaviour...)."""
+    return start_board(firmware_images["master"].elf, pulses=pulses, harness=harness, **options)
+
+
+def start_pair(firmware_images, harness, pulses: Path, **options):
+    """Master and slave board joined over I2C."""
+    return start_board(
+        firmware_images["master"].elf,
+        slave_elf=firmware_images["slave"].elf,
+        pulses=pulses,
+        harness=harness,
+        **options,
+    )
+
+
 def settled_pulses(board, pin: str, after_us: int, count: int = 3) -> list[int]:
     """The next ``count`` pulses on ``pin`` starting 40 ms (two frames) after ``after_us``."""
     start = after_us + 40_000
@@ -104,12 +141,7 @@ def test_relay_reaches_the_i2c_bus_at_address_two(board):
 
 def test_missing_slave_is_counted_and_does_not_hang(firmware_images, harness, tmp_path):
     with (
-        start_board(
-            firmware_images["master"].elf,
-            pulses=tmp_path / "p.jsonl",
-            harness=harness,
-            i2c_device=False,
-        ) as lonely,
+        start_master(firmware_images, harness, tmp_path / "p.jsonl", i2c_device=False) as lonely,
         SerialRobot(9, lonely.port) as robot,
     ):
         robot.set_joint_angles([10.0] * 9)
@@ -124,12 +156,7 @@ def test_missing_slave_is_counted_and_does_not_hang(firmware_images, harness, tm
 def test_two_emulated_boards_over_i2c(firmware_images, harness, tmp_path):
     angles = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, -80.0, -20.0, 90.0]
     with (
-        start_board(
-            firmware_images["master"].elf,
-            slave_elf=firmware_images["slave"].elf,
-            pulses=tmp_path / "p.jsonl",
-            harness=harness,
-        ) as pair,
+        start_pair(firmware_images, harness, tmp_path / "p.jsonl") as pair,
         SerialRobot(len(angles), pair.port) as robot,
     ):
         assert pair.slave_port is not None
@@ -204,30 +231,9 @@ def frames_of(trains, pins, t_from_us, t_to_us):
 
 def test_tripod_gait_through_robot_run_follows_the_oscillators(board):
     oscillators, frequency = tripod_oscillators()
-    gait = resources.files("hormodular.controller") / "data" / "gait-MultiDof-7-tripod.txt"
     seconds = 10.0
     before_us = board.now_us()
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hormodular.cli",
-            "robot",
-            "run",
-            "MultiDof-7-tripod",
-            "--port",
-            board.port,
-            "--gait",
-            str(gait),
-            "--time",
-            str(seconds),
-            "--json",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        check=False,
-    )
+    done = tripod_run(board, seconds, "--gait", TRIPOD_GAIT)
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     assert summary["frequency_hz"] == pytest.approx(frequency)
@@ -449,28 +455,7 @@ def test_hormone_controller_through_robot_run(board, protocol):
 
     before_us = board.now_us()
     options = [] if protocol is None else ["--protocol", protocol]
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hormodular.cli",
-            "robot",
-            "run",
-            "MultiDof-7-tripod",
-            "--port",
-            board.port,
-            "--controller",
-            "hormone",
-            "--time",
-            "3",
-            "--json",
-            *options,
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        check=False,
-    )
+    done = tripod_run(board, 3.0, "--controller", "hormone", *options)
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     # The modules learn the tripod configuration (thesis: configuration 1) and its IDs.
@@ -556,13 +541,7 @@ def test_every_pulse_on_both_boards_is_exact_under_full_serial_and_i2c_load(
         protocol.set_all(*degrees) for degrees in commands for _ in range(updates_per_command)
     )
     with (
-        start_board(
-            firmware_images["master"].elf,
-            slave_elf=firmware_images["slave"].elf,
-            pulses=tmp_path / "load.jsonl",
-            harness=harness,
-            realtime=False,
-        ) as pair,
+        start_pair(firmware_images, harness, tmp_path / "load.jsonl", realtime=False) as pair,
         SerialRobot(16, pair.port, handshake_timeout_s=20) as robot,
     ):
         start_us = pair.now_us()
@@ -598,12 +577,7 @@ def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
     # The device holds SCL from the first relay on: the master gives up after 3 ms,
     # clocks the bus free (9 clocks), counts relay_failed and the next relay goes through.
     with (
-        start_board(
-            firmware_images["master"].elf,
-            pulses=tmp_path / "hang.jsonl",
-            harness=harness,
-            i2c_hang_after=0,
-        ) as board,
+        start_master(firmware_images, harness, tmp_path / "hang.jsonl", i2c_hang_after=0) as board,
         SerialRobot(9, board.port) as robot,
     ):
         robot.set_joint_angles([10.0] * 9)
@@ -628,12 +602,10 @@ def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
 
 
 def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harness, tmp_path):
+    # 150 us more per byte: 9 bytes x (90 + 150) us = 2.2 ms, inside the 3 ms hang limit.
     with (
-        start_board(
-            firmware_images["master"].elf,
-            pulses=tmp_path / "stretch.jsonl",
-            harness=harness,
-            i2c_stretch_us=150,  # 9 bytes x (90 + 150) us = 2.2 ms, inside the 3 ms limit
+        start_master(
+            firmware_images, harness, tmp_path / "stretch.jsonl", i2c_stretch_us=150
         ) as board,
         SerialRobot(9, board.port) as robot,
     ):
@@ -650,30 +622,7 @@ def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harnes
 
 
 def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board):
-    gait = resources.files("hormodular.controller") / "data" / "gait-MultiDof-7-tripod.txt"
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hormodular.cli",
-            "robot",
-            "run",
-            "MultiDof-7-tripod",
-            "--port",
-            board.port,
-            "--gait",
-            str(gait),
-            "--time",
-            "1",
-            "--link-timeout",
-            "0.3",
-            "--json",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        check=False,
-    )
+    done = tripod_run(board, 1.0, "--gait", TRIPOD_GAIT, "--link-timeout", "0.3")
     assert done.returncode == 0, done.stderr
     gone_us = board.now_us()
     wait_for(lambda: board.now_us() > gone_us + 600_000, timeout_s=10)
