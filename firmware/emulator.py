@@ -165,6 +165,7 @@ def harness_command(
     stats: Path | None = None,
     i2c_stretch_us: int = 0,
     i2c_hang_after: int | None = None,
+    hang_at_us: int | None = None,
 ) -> list[str]:
     """The command line that runs the harness (``stats``: the instrumented run's JSON)."""
     command = [str(harness or build_harness()), "--elf", str(elf), "--pulses", str(pulses)]
@@ -186,6 +187,8 @@ def harness_command(
         command += ["--i2c-stretch-us", str(i2c_stretch_us)]
     if i2c_hang_after is not None:
         command += ["--i2c-hang-after", str(i2c_hang_after)]
+    if hang_at_us is not None:
+        command += ["--hang-at-us", str(hang_at_us)]
     return command
 
 
@@ -203,11 +206,13 @@ def start_board(
     stats: Path | None = None,
     i2c_stretch_us: int = 0,
     i2c_hang_after: int | None = None,
+    hang_at_us: int | None = None,
 ) -> EmulatedBoard:
     """Start the harness on ``elf`` and wait for its ready line.
 
     ``i2c_stretch_us`` / ``i2c_hang_after``: the recording I2C device stretches every
     byte, or holds SCL from its N-th transaction on until the master's bus recovery.
+    ``hang_at_us``: the main loop hangs at that emulated time (the watchdog's test).
     ``stats``: instrumented run (interrupt handler lengths, interrupts-off spans,
     lowest stack pointer), written as JSON to that file when the board stops.
 
@@ -230,6 +235,7 @@ def start_board(
         stats=stats,
         i2c_stretch_us=i2c_stretch_us,
         i2c_hang_after=i2c_hang_after,
+        hang_at_us=hang_at_us,
     )
     process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
     assert process.stdout is not None

@@ -28,6 +28,9 @@
  *   handler's count and longest/mean length, the longest span with interrupts off
  *   (global I flag clear, handlers included), the lowest stack pointer and the share
  *   of cycles spent in interrupt handlers (JSON).
+ * - --hang-at-us T: at emulated time T the master's main loop hangs (the CPU is sent to
+ *   an endless jump at the end of flash with interrupts still on): the firmware's
+ *   watchdog must reset it.
  * - When ready it prints one line {"port": "/dev/pts/N", "pulses": FILE} (plus
  *   "slave_port") on stdout (--text: a sentence) and runs until SIGINT/SIGTERM.
  *
@@ -175,6 +178,11 @@ static int uart_bridge_init(uart_bridge_t* b, avr_t* avr, const char* prefix) {
 
 /* Move the board's output to the pty (input: uart_rx_timer). */
 static void uart_bridge_service(uart_bridge_t* b) {
+  /* A reset of the board (its watchdog) cancels every cycle timer: restart the line. */
+  if (!avr_cycle_timer_status(b->avr, uart_rx_timer, b)) {
+    avr_cycle_timer_register(b->avr, b->cycles_per_byte, uart_rx_timer, b);
+    b->registers_reported = 0; /* report the settings of the new boot too */
+  }
   if (b->out_len > 0) {
     ssize_t written = write(b->master_fd, b->out, b->out_len);
     if (written > 0) {
@@ -749,7 +757,7 @@ static void usage(void) {
           "usage: board_harness --elf MASTER.elf --pulses FILE [--slave-elf SLAVE.elf]\n"
           "                     [--no-i2c-device] [--eeprom FILE] [--slave-eeprom FILE]\n"
           "                     [--fast] [--text] [--stats FILE]\n"
-          "                     [--i2c-stretch-us US] [--i2c-hang-after N]\n"
+          "                     [--i2c-stretch-us US] [--i2c-hang-after N] [--hang-at-us T]\n"
           "                     [--trace-i2c]\n");
 }
 
@@ -764,6 +772,7 @@ int main(int argc, char** argv) {
   const char* slave_eeprom = NULL;
   const char* stats_path = NULL;
   uint32_t stretch_us = 0;
+  uint64_t hang_at_us = 0;
   long hang_after = -1;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--elf") && i + 1 < argc) {
@@ -778,6 +787,8 @@ int main(int argc, char** argv) {
       eeprom = argv[++i];
     } else if (!strcmp(argv[i], "--i2c-stretch-us") && i + 1 < argc) {
       stretch_us = (uint32_t)strtoul(argv[++i], NULL, 10);
+    } else if (!strcmp(argv[i], "--hang-at-us") && i + 1 < argc) {
+      hang_at_us = strtoull(argv[++i], NULL, 10);
     } else if (!strcmp(argv[i], "--i2c-hang-after") && i + 1 < argc) {
       hang_after = strtol(argv[++i], NULL, 10);
     } else if (!strcmp(argv[i], "--stats") && i + 1 < argc) {
@@ -876,6 +887,15 @@ int main(int argc, char** argv) {
     }
     if (next == master) {
       i2c_apply_hold(&bus);
+      if (hang_at_us && cycles_to_us(master, master->cycle) >= hang_at_us) {
+        hang_at_us = 0;
+        const uint32_t loop = master->flashend - 1u; /* last word: rjmp . */
+        master->flash[loop] = 0xFF;
+        master->flash[loop + 1] = 0xCF;
+        master->pc = loop;
+        fprintf(g_events, "{\"t_us\": %llu, \"loop_hung\": true}\n",
+                (unsigned long long)cycles_to_us(master, master->cycle));
+      }
     }
     if (slave) {
       i2c_deliver(&bus);

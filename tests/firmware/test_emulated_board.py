@@ -18,6 +18,7 @@ import pytest
 
 from hormodular.firmware import protocol
 from hormodular.firmware.emulator import pulse_trains, read_events, start_board, wait_for
+from hormodular.firmware.errors import BoardResetError
 from hormodular.firmware.serial_robot import OscillatorParameters, SerialRobot
 
 pytestmark = pytest.mark.slow
@@ -635,3 +636,29 @@ def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board
         assert after and all(abs(w - 1300) <= 2 for w in after), (pin, set(after))
     with SerialRobot(7, board.port) as robot:
         assert robot.status()["link_lost"] == 1
+
+
+def test_a_hung_loop_is_reset_by_the_watchdog_and_the_host_is_told(
+    firmware_images, harness, tmp_path
+):
+    with (
+        start_master(firmware_images, harness, tmp_path / "wdt.jsonl", hang_at_us=800_000) as board,
+        SerialRobot(8, board.port) as robot,
+    ):
+        robot.set_joint_angles([30.0] * 8)
+        wait_for(lambda: board.now_us() > 2_000_000, timeout_s=15)
+        with pytest.raises(BoardResetError, match="reset=watchdog"):
+            robot.status()
+        assert robot.resets == ["watchdog"]
+        assert robot.status()["reset"] == "watchdog"
+        events = board.events()
+    (hung,) = [e["t_us"] for e in events if "loop_hung" in e]
+    boots = [e["t_us"] for e in events if "registers" in e]
+    assert len(boots) == 2  # the power-on and the watchdog reset
+    # WDTCSR 0x0D: WDE with WDP2|WDP0, 0.5 s; the reset follows the hang by that much.
+    assert all(e["registers"]["WDTCSR"] == 0x0D for e in events if "registers" in e)
+    assert 450_000 <= boots[1] - hung <= 700_000, boots[1] - hung
+    # The servo interrupt kept pulsing through the hang; after the reset: centre.
+    a0 = [(t, w) for t, w in pulse_trains(events)["A0"]]
+    assert all(abs(w - thesis_pulse_us(30.0)) <= 2 for t, w in a0 if hung - 200_000 < t < hung)
+    assert all(abs(w - 1300) <= 2 for t, w in a0 if t > boots[1])
