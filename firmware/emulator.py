@@ -166,6 +166,7 @@ def harness_command(
     i2c_stretch_us: int = 0,
     i2c_hang_after: int | None = None,
     hang_at_us: int | None = None,
+    framing_error_every: int = 0,
 ) -> list[str]:
     """The command line that runs the harness (``stats``: the instrumented run's JSON)."""
     command = [str(harness or build_harness()), "--elf", str(elf), "--pulses", str(pulses)]
@@ -189,6 +190,8 @@ def harness_command(
         command += ["--i2c-hang-after", str(i2c_hang_after)]
     if hang_at_us is not None:
         command += ["--hang-at-us", str(hang_at_us)]
+    if framing_error_every:
+        command += ["--framing-error-every", str(framing_error_every)]
     return command
 
 
@@ -207,12 +210,14 @@ def start_board(
     i2c_stretch_us: int = 0,
     i2c_hang_after: int | None = None,
     hang_at_us: int | None = None,
+    framing_error_every: int = 0,
 ) -> EmulatedBoard:
     """Start the harness on ``elf`` and wait for its ready line.
 
     ``i2c_stretch_us`` / ``i2c_hang_after``: the recording I2C device stretches every
     byte, or holds SCL from its N-th transaction on until the master's bus recovery.
     ``hang_at_us``: the main loop hangs at that emulated time (the watchdog's test).
+    ``framing_error_every``: every N-th byte to the master has a framing error.
     ``stats``: instrumented run (interrupt handler lengths, interrupts-off spans,
     lowest stack pointer), written as JSON to that file when the board stops.
 
@@ -236,6 +241,7 @@ def start_board(
         i2c_stretch_us=i2c_stretch_us,
         i2c_hang_after=i2c_hang_after,
         hang_at_us=hang_at_us,
+        framing_error_every=framing_error_every,
     )
     process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True)
     assert process.stdout is not None

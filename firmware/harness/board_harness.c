@@ -28,6 +28,8 @@
  *   handler's count and longest/mean length, the longest span with interrupts off
  *   (global I flag clear, handlers included), the lowest stack pointer and the share
  *   of cycles spent in interrupt handlers (JSON).
+ * - --framing-error-every N: every N-th byte sent to the master arrives without its
+ *   stop bit (the UART flags a framing error, FE0).
  * - --hang-at-us T: at emulated time T the master's main loop hangs (the CPU is sent to
  *   an endless jump at the end of flash with interrupts still on): the firmware's
  *   watchdog must reset it.
@@ -98,6 +100,8 @@ typedef struct {
   avr_irq_t* input;
   avr_uart_t* uart;
   unsigned long overruns; /* bytes the 2-byte FIFO lost */
+  unsigned long framing_every; /* 0: never */
+  unsigned long received;
   int registers_reported;
 } uart_bridge_t;
 
@@ -210,7 +214,8 @@ static avr_cycle_count_t uart_rx_timer(avr_t* avr, avr_cycle_count_t when, void*
       avr->data[REG_UCSR0A] |= DOR0_MASK; /* overrun: the new byte is lost */
       ++b->overruns;
     } else {
-      avr_raise_irq(b->input, byte);
+      const int broken = b->framing_every && ++b->received % b->framing_every == 0;
+      avr_raise_irq(b->input, broken ? (uint32_t)byte | UART_INPUT_FE : byte);
     }
   }
   return when + b->cycles_per_byte;
@@ -758,6 +763,7 @@ static void usage(void) {
           "                     [--no-i2c-device] [--eeprom FILE] [--slave-eeprom FILE]\n"
           "                     [--fast] [--text] [--stats FILE]\n"
           "                     [--i2c-stretch-us US] [--i2c-hang-after N] [--hang-at-us T]\n"
+          "                     [--framing-error-every N]\n"
           "                     [--trace-i2c]\n");
 }
 
@@ -773,6 +779,7 @@ int main(int argc, char** argv) {
   const char* stats_path = NULL;
   uint32_t stretch_us = 0;
   uint64_t hang_at_us = 0;
+  unsigned long framing_every = 0;
   long hang_after = -1;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--elf") && i + 1 < argc) {
@@ -787,6 +794,8 @@ int main(int argc, char** argv) {
       eeprom = argv[++i];
     } else if (!strcmp(argv[i], "--i2c-stretch-us") && i + 1 < argc) {
       stretch_us = (uint32_t)strtoul(argv[++i], NULL, 10);
+    } else if (!strcmp(argv[i], "--framing-error-every") && i + 1 < argc) {
+      framing_every = strtoul(argv[++i], NULL, 10);
     } else if (!strcmp(argv[i], "--hang-at-us") && i + 1 < argc) {
       hang_at_us = strtoull(argv[++i], NULL, 10);
     } else if (!strcmp(argv[i], "--i2c-hang-after") && i + 1 < argc) {
@@ -846,6 +855,7 @@ int main(int argc, char** argv) {
   if (uart_bridge_init(&master_uart, master, "") != 0) {
     return 1;
   }
+  master_uart.framing_every = framing_every;
   if (slave && uart_bridge_init(&slave_uart, slave, "slave:") != 0) {
     return 1;
   }

@@ -662,3 +662,28 @@ def test_a_hung_loop_is_reset_by_the_watchdog_and_the_host_is_told(
     a0 = [(t, w) for t, w in pulse_trains(events)["A0"]]
     assert all(abs(w - thesis_pulse_us(30.0)) <= 2 for t, w in a0 if hung - 200_000 < t < hung)
     assert all(abs(w - 1300) <= 2 for t, w in a0 if t > boots[1])
+
+
+def test_uart_framing_errors_are_counted_and_their_frames_dropped(
+    firmware_images, harness, tmp_path
+):
+    # Every 97th byte arrives without its stop bit: the UART flags it, the firmware
+    # drops and counts it, and the frame it belonged to fails its check.
+    with (
+        start_master(
+            firmware_images, harness, tmp_path / "fe.jsonl", framing_error_every=97
+        ) as board,
+        SerialRobot(8, board.port) as robot,
+    ):
+        frame = protocol.set_one(0, 10)  # 9 bytes
+        for _ in range(100):
+            robot._serial.write(frame)
+        robot._serial.flush()
+        wait_for(lambda: board.now_us() > 500_000, timeout_s=10)
+        status = robot.status(timeout_s=5)
+    # 900 bytes plus the handshake's and this query's: 9 or 10 flagged bytes
+    assert 9 <= status["framing"] <= 10, status
+    # a flagged delimiter costs nothing (each frame has one at either end), a flagged
+    # byte inside a frame costs that frame
+    assert 1 <= status["bad_frames"] <= status["framing"], status
+    assert status["overrun"] == 0
