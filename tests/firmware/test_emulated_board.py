@@ -364,6 +364,11 @@ def test_autonomous_mode_on_two_boards(firmware_images, harness, tmp_path):
         gone_us = pair.now_us()
         wait_for(lambda: pair.now_us() > gone_us + 1_600_000, timeout_s=15)
         trains = pulse_trains(pair.events())
+        # The master keeps the slave in phase: 0x59 and its ms since the start, every 1 s.
+        phases = [e for e in pair.events() if "i2c_addr" in e and e["bytes"][0] == 0x59]
+    assert len(phases) >= 1
+    elapsed = [int.from_bytes(bytes(e["bytes"][1:5]), "little") for e in phases]
+    assert all(e % 1000 <= 20 for e in elapsed), elapsed  # on a 20 ms tick after each second
     window = (gone_us + 100_000, gone_us + 1_500_000)
     _, master_rms = fit_to_oscillators(trains, SERVO_PINS, oscillators[:8], frequency, *window)
     slave_pins = ["slave:8", "slave:9", "slave:10"]
