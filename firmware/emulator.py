@@ -184,14 +184,15 @@ def harness_command(
         command += ["--slave-eeprom", str(slave_eeprom)]
     if stats is not None:
         command += ["--stats", str(stats)]
-    if i2c_stretch_us:
-        command += ["--i2c-stretch-us", str(i2c_stretch_us)]
-    if i2c_hang_after is not None:
-        command += ["--i2c-hang-after", str(i2c_hang_after)]
-    if hang_at_us is not None:
-        command += ["--hang-at-us", str(hang_at_us)]
-    if framing_error_every:
-        command += ["--framing-error-every", str(framing_error_every)]
+    faults = {
+        "--i2c-stretch-us": i2c_stretch_us or None,
+        "--i2c-hang-after": i2c_hang_after,
+        "--hang-at-us": hang_at_us,
+        "--framing-error-every": framing_error_every or None,
+    }
+    for option, value in faults.items():
+        if value is not None:
+            command += [option, str(value)]
     return command
 
 

@@ -6,6 +6,7 @@ servo = joint + 90), not from the firmware's own code.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import subprocess
@@ -57,6 +58,16 @@ def tripod_run(board, seconds: float, *options: str) -> subprocess.CompletedProc
 def start_master(firmware_images, harness, pulses: Path, **options):
     """One master board (options: the I2C device's behaviour...)."""
     return start_board(firmware_images["master"].elf, pulses=pulses, harness=harness, **options)
+
+
+@contextlib.contextmanager
+def driven_master(firmware_images, harness, pulses: Path, joints: int, **options):
+    """A master board (``options``: its faults) and a started SerialRobot on it."""
+    with (
+        start_master(firmware_images, harness, pulses, **options) as board,
+        SerialRobot(joints, board.port) as robot,
+    ):
+        yield board, robot
 
 
 def start_pair(firmware_images, harness, pulses: Path, **options):
@@ -570,11 +581,12 @@ def test_every_pulse_on_both_boards_is_exact_under_full_serial_and_i2c_load(
             assert np.all(np.abs(periods - 20_000) <= 2), (pin, periods.min(), periods.max())
 
 
-def exact_pulses(trains, pins, widths_us, after_us) -> None:
-    """Every pulse on ``pins`` after ``after_us`` within 2 us of its commanded width."""
-    for pin, width in zip(pins, widths_us, strict=True):
+def exact_pulses(trains, pins, allowed_us, after_us) -> None:
+    """Every pulse on ``pins`` after ``after_us`` within 2 us of one of ``allowed_us``."""
+    for pin in pins:
         seen = [w for t, w in trains[pin] if t > after_us]
-        assert seen and all(abs(w - width) <= 2 for w in seen), (pin, sorted(set(seen)))
+        ok = all(min(abs(w - a) for a in allowed_us) <= 2 for w in seen)
+        assert seen and ok, (pin, sorted(set(seen)))
 
 
 def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
@@ -582,10 +594,8 @@ def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
 ):
     # The device holds SCL from the first relay on: the master gives up after 3 ms,
     # clocks the bus free (9 clocks), counts relay_failed and the next relay goes through.
-    with (
-        start_master(firmware_images, harness, tmp_path / "hang.jsonl", i2c_hang_after=0) as board,
-        SerialRobot(9, board.port) as robot,
-    ):
+    hung = driven_master(firmware_images, harness, tmp_path / "hang.jsonl", 9, i2c_hang_after=0)
+    with hung as (board, robot):
         robot.set_joint_angles([10.0] * 9)
         sent_at = board.now_us()
         wait_for(lambda: any("i2c_recovered" in e for e in board.events()), timeout_s=10)
@@ -600,11 +610,10 @@ def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
     assert recovered["i2c_recovered"] == 9
     relayed = [e["bytes"] for e in board.events() if "i2c_addr" in e]
     assert relayed == [[0x50, 110, *[255] * 7]]
-    # No pulse was stretched: until the second update every pin shows 10 deg exactly.
-    settled = sent_at + 40_000
-    second = min(t for t, w in trains["8"] if abs(w - thesis_pulse_us(20.0)) <= 2)
-    trimmed = {pin: [(t, w) for t, w in train if t < second] for pin, train in trains.items()}
-    exact_pulses(trimmed, SERVO_PINS, [thesis_pulse_us(10.0)] * 8, settled)
+    # No pulse was stretched by the hang or the recovery: every pulse on every pin is
+    # exactly one of the two commands (10 deg, then 20 deg from the second update on).
+    allowed = (thesis_pulse_us(10.0), thesis_pulse_us(20.0))
+    exact_pulses(trains, SERVO_PINS, allowed, sent_at + 40_000)
 
 
 def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harness, tmp_path):
@@ -624,7 +633,7 @@ def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harnes
         trains = pulse_trains(board.events())
     assert status["relay_failed"] == 0
     assert len([e for e in board.events() if "i2c_addr" in e]) == 3
-    exact_pulses(trains, SERVO_PINS, [thesis_pulse_us(30.0)] * 8, sent_at)
+    exact_pulses(trains, SERVO_PINS, [thesis_pulse_us(30.0)], sent_at)
 
 
 def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board):
@@ -636,9 +645,7 @@ def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board
     moving = [w for t, w in trains["9"] if t < gone_us]
     assert max(moving) - min(moving) > 100  # the gait ran
     # 0.3 s after the last frame every joint is back at the centre (servo 90 deg).
-    for pin in SERVO_PINS:
-        after = [w for t, w in trains[pin] if t > gone_us + 400_000]
-        assert after and all(abs(w - 1300) <= 2 for w in after), (pin, set(after))
+    exact_pulses(trains, SERVO_PINS, [1300], gone_us + 400_000)
     with SerialRobot(7, board.port) as robot:
         assert robot.status()["link_lost"] == 1
 
@@ -646,10 +653,8 @@ def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board
 def test_a_hung_loop_is_reset_by_the_watchdog_and_the_host_is_told(
     firmware_images, harness, tmp_path
 ):
-    with (
-        start_master(firmware_images, harness, tmp_path / "wdt.jsonl", hang_at_us=800_000) as board,
-        SerialRobot(8, board.port) as robot,
-    ):
+    stuck = driven_master(firmware_images, harness, tmp_path / "wdt.jsonl", 8, hang_at_us=800_000)
+    with stuck as (board, robot):
         robot.set_joint_angles([30.0] * 8)
         wait_for(lambda: board.now_us() > 2_000_000, timeout_s=15)
         with pytest.raises(BoardResetError, match="reset=watchdog"):
