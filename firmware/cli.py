@@ -33,6 +33,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     emulate.add_argument(
         "--eeprom", type=Path, help="keep the master's EEPROM in this file across runs"
     )
+    emulate.add_argument(
+        "--stats", type=Path, help="instrumented run: handler lengths, stack... (JSON at exit)"
+    )
+    faults = emulate.add_argument_group("faults of the emulated hardware")
+    faults.add_argument(
+        "--i2c-stretch-us", type=int, default=0, help="the I2C device stretches each byte"
+    )
+    faults.add_argument(
+        "--i2c-hang-after", type=int, help="the I2C device holds SCL from its N-th transfer on"
+    )
+    faults.add_argument(
+        "--framing-error-every", type=int, default=0, help="every N-th byte has no stop bit"
+    )
     emulate.add_argument("--json", action="store_true", help='print {"port", "pulses"} as JSON')
     emulate.set_defaults(func=run_emulate)
     plot = commands.add_parser("plot", help="plot pulse widths from an emulator pulse file")
@@ -145,6 +158,10 @@ def run_emulate(args: argparse.Namespace) -> int:
         text=not args.json,
         eeprom=args.eeprom,
         harness=build_harness(),
+        stats=args.stats,
+        i2c_stretch_us=args.i2c_stretch_us,
+        i2c_hang_after=args.i2c_hang_after,
+        framing_error_every=args.framing_error_every,
     )
     sys.stdout.flush()
     os.execv(command[0], command)
