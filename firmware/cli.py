@@ -33,6 +33,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     emulate.add_argument(
         "--eeprom", type=Path, help="keep the master's EEPROM in this file across runs"
     )
+    emulate.add_argument(
+        "--stats", type=Path, help="instrumented run: handler lengths, stack... (JSON at exit)"
+    )
+    faults = emulate.add_argument_group("faults of the emulated hardware")
+    faults.add_argument(
+        "--i2c-stretch-us", type=int, default=0, help="the I2C device stretches each byte"
+    )
+    faults.add_argument(
+        "--i2c-hang-after", type=int, help="the I2C device holds SCL from its N-th transfer on"
+    )
+    faults.add_argument(
+        "--framing-error-every", type=int, default=0, help="every N-th byte has no stop bit"
+    )
     emulate.add_argument("--json", action="store_true", help='print {"port", "pulses"} as JSON')
     emulate.set_defaults(func=run_emulate)
     plot = commands.add_parser("plot", help="plot pulse widths from an emulator pulse file")
@@ -58,6 +71,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--frequency", type=float, help="oscillator Hz (default: bundled table)")
     run.add_argument("--time", type=float, default=10.0, help="seconds to run (default 10)")
     run.add_argument("--step", type=float, default=0.02, help="joint update period, s")
+    run.add_argument(
+        "--link-timeout",
+        type=float,
+        metavar="S",
+        help="the board centres every joint when the host is silent for S s (e.g. it crashed)",
+    )
     run.add_argument("--json", action="store_true", help="print a JSON summary")
     run.set_defaults(func=run_robot)
     upload = robot_commands.add_parser(
@@ -139,6 +158,10 @@ def run_emulate(args: argparse.Namespace) -> int:
         text=not args.json,
         eeprom=args.eeprom,
         harness=build_harness(),
+        stats=args.stats,
+        i2c_stretch_us=args.i2c_stretch_us,
+        i2c_hang_after=args.i2c_hang_after,
+        framing_error_every=args.framing_error_every,
     )
     sys.stdout.flush()
     os.execv(command[0], command)
@@ -221,6 +244,8 @@ def run_robot(args: argparse.Namespace) -> int:
         summary.update(mode="hormone", protocol=protocol)
     interface = SerialRobot(robot.joint_count, args.port)
     with interface:
+        if args.link_timeout is not None:
+            interface.set_link_timeout(args.link_timeout, "centre")
         if oscillators is not None:
             run_open_loop(interface, oscillators, args.time, t_step=args.step)
         else:
@@ -243,6 +268,13 @@ def run_robot(args: argparse.Namespace) -> int:
             frames_sent=interface.frames_sent,
             updates_dropped=interface.updates_dropped,
             board=interface.status(),
+        )
+    failed = summary["board"].get("relay_failed", 0)  # type: ignore[union-attr]
+    if failed:
+        print(
+            f"warning: {failed} relay(s) to the slave board failed (joints 8.. did not all "
+            "move): is the slave connected and powered?",
+            file=sys.stderr,
         )
     if args.json:
         print(json.dumps(summary))

@@ -6,6 +6,7 @@ servo = joint + 90), not from the firmware's own code.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import subprocess
@@ -16,7 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hormodular.firmware import protocol
 from hormodular.firmware.emulator import pulse_trains, read_events, start_board, wait_for
+from hormodular.firmware.errors import BoardResetError
 from hormodular.firmware.serial_robot import OscillatorParameters, SerialRobot
 
 pytestmark = pytest.mark.slow
@@ -29,6 +32,53 @@ def thesis_pulse_us(joint_deg: float) -> float:
     """Thesis section 4.3.1: 0.3 ms .. 2.3 ms over 0..180 servo degrees; servo = joint+90."""
     servo = min(180, max(0, round(joint_deg + 90)))
     return 300.0 + servo * 2000.0 / 180.0
+
+
+def robot_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    """``hormodular robot ARGS --json``, its output captured."""
+    return subprocess.run(
+        [sys.executable, "-m", "hormodular.cli", "robot", *args, "--json"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+
+
+TRIPOD_GAIT = str(resources.files("hormodular.controller") / "data" / "gait-MultiDof-7-tripod.txt")
+
+
+def tripod_run(board, seconds: float, *options: str) -> subprocess.CompletedProcess[str]:
+    """``hormodular robot run MultiDof-7-tripod`` on the board for ``seconds``."""
+    return robot_cli(
+        "run", "MultiDof-7-tripod", "--port", board.port, "--time", str(seconds), *options
+    )
+
+
+def start_master(firmware_images, harness, pulses: Path, **options):
+    """One master board (options: the I2C device's behaviour...)."""
+    return start_board(firmware_images["master"].elf, pulses=pulses, harness=harness, **options)
+
+
+@contextlib.contextmanager
+def driven_master(firmware_images, harness, pulses: Path, joints: int, **options):
+    """A master board (``options``: its faults) and a started SerialRobot on it."""
+    with (
+        start_master(firmware_images, harness, pulses, **options) as board,
+        SerialRobot(joints, board.port) as robot,
+    ):
+        yield board, robot
+
+
+def start_pair(firmware_images, harness, pulses: Path, **options):
+    """Master and slave board joined over I2C."""
+    return start_board(
+        firmware_images["master"].elf,
+        slave_elf=firmware_images["slave"].elf,
+        pulses=pulses,
+        harness=harness,
+        **options,
+    )
 
 
 def settled_pulses(board, pin: str, after_us: int, count: int = 3) -> list[int]:
@@ -44,9 +94,11 @@ def test_handshake_identifies_the_master(board):
         assert (robot.identity.role, robot.identity.joints, robot.identity.protocol) == (
             "master",
             8,
-            1,
+            2,
         )
-        assert robot.status()["mode"] == "host"
+        assert robot.identity.reset == "power"  # the harness powers the chip on
+        status = robot.status()
+        assert status["mode"] == "host" and status["reset"] == "power"
 
 
 def test_set_all_gives_the_documented_pulse_widths_on_each_pin(board):
@@ -101,12 +153,7 @@ def test_relay_reaches_the_i2c_bus_at_address_two(board):
 
 def test_missing_slave_is_counted_and_does_not_hang(firmware_images, harness, tmp_path):
     with (
-        start_board(
-            firmware_images["master"].elf,
-            pulses=tmp_path / "p.jsonl",
-            harness=harness,
-            i2c_device=False,
-        ) as lonely,
+        start_master(firmware_images, harness, tmp_path / "p.jsonl", i2c_device=False) as lonely,
         SerialRobot(9, lonely.port) as robot,
     ):
         robot.set_joint_angles([10.0] * 9)
@@ -121,12 +168,7 @@ def test_missing_slave_is_counted_and_does_not_hang(firmware_images, harness, tm
 def test_two_emulated_boards_over_i2c(firmware_images, harness, tmp_path):
     angles = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, -80.0, -20.0, 90.0]
     with (
-        start_board(
-            firmware_images["master"].elf,
-            slave_elf=firmware_images["slave"].elf,
-            pulses=tmp_path / "p.jsonl",
-            harness=harness,
-        ) as pair,
+        start_pair(firmware_images, harness, tmp_path / "p.jsonl") as pair,
         SerialRobot(len(angles), pair.port) as robot,
     ):
         assert pair.slave_port is not None
@@ -201,30 +243,9 @@ def frames_of(trains, pins, t_from_us, t_to_us):
 
 def test_tripod_gait_through_robot_run_follows_the_oscillators(board):
     oscillators, frequency = tripod_oscillators()
-    gait = resources.files("hormodular.controller") / "data" / "gait-MultiDof-7-tripod.txt"
     seconds = 10.0
     before_us = board.now_us()
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hormodular.cli",
-            "robot",
-            "run",
-            "MultiDof-7-tripod",
-            "--port",
-            board.port,
-            "--gait",
-            str(gait),
-            "--time",
-            str(seconds),
-            "--json",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        check=False,
-    )
+    done = tripod_run(board, seconds, "--gait", TRIPOD_GAIT)
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     assert summary["frequency_hz"] == pytest.approx(frequency)
@@ -314,12 +335,18 @@ def test_saved_gait_starts_by_itself_at_the_next_power_on(firmware_images, harne
         with SerialRobot(7, first.port) as robot:
             robot.upload_autonomous(oscillators, frequency, save=True)
     assert eeprom.stat().st_size == 1024
-    # Power on again with no host at all: the board must walk from its EEPROM.
+    # Power on again with no host at all: the board must walk from its EEPROM, fading
+    # the gait in over the first 2 s (soft start: not every servo jumps at once).
     with start_board(elf, pulses=tmp_path / "b.jsonl", harness=harness, eeprom=eeprom) as again:
-        wait_for(lambda: again.now_us() > 1_500_000, timeout_s=10)
+        wait_for(lambda: again.now_us() > 3_500_000, timeout_s=15)
         trains = pulse_trains(again.events())
-    _, rms = fit_to_oscillators(trains, SERVO_PINS[:7], oscillators, frequency, 200_000, 1_400_000)
+    _, rms = fit_to_oscillators(
+        trains, SERVO_PINS[:7], oscillators, frequency, 2_100_000, 3_400_000
+    )
     assert max(rms) < 40.0, rms
+    # Joint 1 (A 72 deg) swings less than a fifth of its range in the first 0.3 s.
+    early = [w for t, w in trains["9"] if t < 300_000]
+    assert max(early) - min(early) < 0.2 * 72 * 2 * 2000 / 180, early
 
 
 def test_autonomous_mode_on_two_boards(firmware_images, harness, tmp_path):
@@ -348,6 +375,11 @@ def test_autonomous_mode_on_two_boards(firmware_images, harness, tmp_path):
         gone_us = pair.now_us()
         wait_for(lambda: pair.now_us() > gone_us + 1_600_000, timeout_s=15)
         trains = pulse_trains(pair.events())
+        # The master keeps the slave in phase: 0x59 and its ms since the start, every 1 s.
+        phases = [e for e in pair.events() if "i2c_addr" in e and e["bytes"][0] == 0x59]
+    assert len(phases) >= 1
+    elapsed = [int.from_bytes(bytes(e["bytes"][1:5]), "little") for e in phases]
+    assert all(e % 1000 <= 20 for e in elapsed), elapsed  # on a 20 ms tick after each second
     window = (gone_us + 100_000, gone_us + 1_500_000)
     _, master_rms = fit_to_oscillators(trains, SERVO_PINS, oscillators[:8], frequency, *window)
     slave_pins = ["slave:8", "slave:9", "slave:10"]
@@ -356,32 +388,48 @@ def test_autonomous_mode_on_two_boards(firmware_images, harness, tmp_path):
     assert max(slave_rms) < 40.0, slave_rms
     # Both boards saved their part: after a power cycle the whole robot walks alone.
     with start_board(pulses=tmp_path / "again.jsonl", **boards) as again:
-        wait_for(lambda: again.now_us() > 1_500_000, timeout_s=15)
+        wait_for(lambda: again.now_us() > 3_500_000, timeout_s=20)
         trains = pulse_trains(again.events())
     _, slave_rms = fit_to_oscillators(
-        trains, slave_pins, oscillators[8:], frequency, 200_000, 1_400_000
+        trains, slave_pins, oscillators[8:], frequency, 2_100_000, 3_400_000
     )
     assert max(slave_rms) < 40.0, slave_rms
 
 
-def test_ten_thousand_random_bytes_never_hang_the_firmware(board):
-    rng = np.random.default_rng(20240607)
-    garbage = rng.integers(0, 256, size=10_000, dtype=np.uint8).tobytes()
-    with SerialRobot(8, board.port) as robot:
-        written_at = board.now_us()
-        robot._serial.write(garbage)  # raw bytes: below the driver on purpose
-        robot._serial.flush()
-        # 10,000 bytes take 1.74 s on the line (emulated time), and the ~80 status and
-        # identify queries among them make the board send ~1.2 s of replies.
-        wait_for(lambda: board.now_us() > written_at + 3_200_000, timeout_s=60)
-        identity = robot.identify(timeout_s=10.0)
-        status = robot.status(timeout_s=10.0)
-        assert identity.role == "master"
-        assert status["garbage"] > 1000
-        robot.set_joint_angles([30.0] * 8)
-        sent_at = board.now_us()
-        widths = settled_pulses(board, "A0", sent_at, 2)
-    assert all(abs(w - thesis_pulse_us(30.0)) <= TOLERANCE_US for w in widths)
+def test_random_bursts_leave_mode_configuration_and_eeprom_alone(
+    firmware_images, harness, tmp_path
+):
+    # Three seeds x 10 kB of line noise on the emulated board (the PC-compiled parser
+    # takes 150 seeds, tests/firmware/test_vectors_cpp.py); then the board must still
+    # answer, be in host mode, have written nothing to EEPROM, and come up in host mode
+    # at the next power-on.
+    eeprom = tmp_path / "eeprom.bin"
+    elf = firmware_images["master"].elf
+    with start_board(elf, pulses=tmp_path / "a.jsonl", harness=harness, eeprom=eeprom) as first:
+        with SerialRobot(8, first.port) as robot:
+            for seed in (11, 12, 13):
+                garbage = np.random.default_rng(seed).integers(0, 256, 10_000, np.uint8)
+                written_at = first.now_us()
+                robot._serial.write(garbage.tobytes())  # raw bytes: below the driver
+                robot._serial.flush()
+                # 10,000 bytes take 1.74 s on the line (emulated time)
+                wait_for(lambda t=written_at: first.now_us() > t + 1_800_000, timeout_s=60)
+            status = robot.status(timeout_s=10.0)
+            assert status["mode"] == "host", status
+            assert status["bad_frames"] > 50  # noise seen, and dropped
+            assert status["frames"] < 5, status  # nothing random executed but queries
+            # the firmware keeps up with the line: no byte lost in the 2-byte FIFO
+            assert status["overrun"] == 0 and status["rx_dropped"] == 0, status
+            robot.set_joint_angles([30.0] * 8)
+            sent_at = first.now_us()
+            widths = settled_pulses(first, "A0", sent_at, 2)
+            assert all(abs(w - thesis_pulse_us(30.0)) <= TOLERANCE_US for w in widths)
+    assert eeprom.read_bytes() == b"\xff" * 1024  # erased, as it came
+    with start_board(elf, pulses=tmp_path / "b.jsonl", harness=harness, eeprom=eeprom) as again:
+        with SerialRobot(8, again.port) as robot:
+            assert robot.status()["mode"] == "host"
+        trains = pulse_trains(again.events())
+    assert {w for _, w in trains["9"]} <= set(range(1298, 1303))  # centre, no gait
 
 
 def test_emulate_command_prints_port_and_pulses(firmware_images, tmp_path):
@@ -408,7 +456,9 @@ def test_emulate_command_prints_port_and_pulses(firmware_images, tmp_path):
         assert set(info) == {"port", "pulses"}
         assert Path(info["pulses"]) == pulses and info["port"].startswith("/dev/pts/")
         wait_for(lambda: pulses.is_file() and pulses.stat().st_size > 0, timeout_s=5)
-        first = json.loads(pulses.read_text().splitlines()[0])
+        wait_for(lambda: "pulse_us" in pulses.read_text(), timeout_s=5)
+        lines = [json.loads(line) for line in pulses.read_text().splitlines()]
+        first = next(e for e in lines if "pulse_us" in e)
         assert set(first) == {"t_us", "pin", "pulse_us"}
         assert process.poll() is None  # keeps running until killed
     finally:
@@ -422,28 +472,7 @@ def test_hormone_controller_through_robot_run(board, protocol):
 
     before_us = board.now_us()
     options = [] if protocol is None else ["--protocol", protocol]
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hormodular.cli",
-            "robot",
-            "run",
-            "MultiDof-7-tripod",
-            "--port",
-            board.port,
-            "--controller",
-            "hormone",
-            "--time",
-            "3",
-            "--json",
-            *options,
-        ],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        check=False,
-    )
+    done = tripod_run(board, 3.0, "--controller", "hormone", *options)
     assert done.returncode == 0, done.stderr
     summary = json.loads(done.stdout)
     # The modules learn the tripod configuration (thesis: configuration 1) and its IDs.
@@ -499,3 +528,172 @@ def test_emulate_two_boards_reports_both_ports(firmware_images, tmp_path):
     finally:
         process.terminate()
         process.wait(timeout=5)
+
+
+def test_uart_runs_57600_baud_within_one_percent_with_u2x(board):
+    # Datasheet (ATmega328P, 20.3.1): U2X0=1 gives baud = f / (8 (UBRR0 + 1)), else f / 16.
+    # 57600 at 16 MHz: UBRR0 = 34 with U2X0 is -0.79 %; UBRR0 = 16 without it +2.12 %.
+    wait_for(lambda: any("registers" in e for e in board.events()), timeout_s=5)
+    (registers,) = [e["registers"] for e in board.events() if "registers" in e]
+    u2x = bool(registers["UCSR0A"] & 0x02)
+    divisor = 8 if u2x else 16
+    baud = 16_000_000 / (divisor * (registers["UBRR0"] + 1))
+    assert (registers["UBRR0"], u2x) == (34, True), registers
+    assert abs(baud / 57600 - 1) < 0.01, baud
+    assert registers["UCSR0B"] & 0x18 == 0x18  # receiver and transmitter on
+    assert registers["UCSR0C"] & 0x06 == 0x06  # 8 data bits
+
+
+def test_every_pulse_on_both_boards_is_exact_under_full_serial_and_i2c_load(
+    firmware_images, harness, tmp_path
+):
+    # 16 joints streamed back to back (the line 100 % busy, every update relayed over
+    # I2C to the slave) for 1,000 servo frames: every pulse on all 16 pins within 2 us
+    # of a commanded width and every frame 20,000 +- 2 us. (Before the lean I2C
+    # interrupt, 11 of 1,080 slave pulses were 26-60 us off.) --fast: the emulated
+    # clock runs as fast as the machine allows; the pty paces the stream at 57600 baud.
+    commands = [[20 + 10 * ((block + j) % 15) for j in range(16)] for block in range(14)]
+    updates_per_command = 270  # 270 x 31 bytes = 1.45 s per command
+    stream = b"".join(
+        protocol.set_all(*degrees) for degrees in commands for _ in range(updates_per_command)
+    )
+    with (
+        start_pair(firmware_images, harness, tmp_path / "load.jsonl", realtime=False) as pair,
+        SerialRobot(16, pair.port, handshake_timeout_s=20) as robot,
+    ):
+        start_us = pair.now_us()
+        robot._serial.write(stream)  # blocks while the emulated line takes it
+        robot._serial.flush()
+        status = robot.status(timeout_s=20)
+        trains = pulse_trains(pair.events())
+    assert status["relay_failed"] == 0 and status["bad_frames"] == 0, status
+    assert status["overrun"] == 0, status
+    pins = [*SERVO_PINS, *(f"slave:{p}" for p in SERVO_PINS)]
+    for index, pin in enumerate(pins):
+        train = [(t, w) for t, w in trains[pin] if t > start_us + 100_000]
+        assert len(train) >= 1000, (pin, len(train))
+        allowed = np.array(sorted({300 + c[index] * 2000 / 180 for c in commands}))
+        widths = np.array([w for _, w in train], float)
+        error = np.min(np.abs(widths[:, None] - allowed[None, :]), axis=1)
+        assert error.max() <= 2.0, (pin, widths[error.argmax()], error.max())
+        if pin in ("8", "slave:8"):
+            periods = np.diff([t for t, _ in train])
+            assert np.all(np.abs(periods - 20_000) <= 2), (pin, periods.min(), periods.max())
+
+
+def exact_pulses(trains, pins, allowed_us, after_us) -> None:
+    """Every pulse on ``pins`` after ``after_us`` within 2 us of one of ``allowed_us``."""
+    for pin in pins:
+        seen = [w for t, w in trains[pin] if t > after_us]
+        ok = all(min(abs(w - a) for a in allowed_us) <= 2 for w in seen)
+        assert seen and ok, (pin, sorted(set(seen)))
+
+
+def test_a_hung_i2c_slave_is_counted_recovered_and_stretches_no_pulse(
+    firmware_images, harness, tmp_path
+):
+    # The device holds SCL from the first relay on: the master gives up after 3 ms,
+    # clocks the bus free (9 clocks), counts relay_failed and the next relay goes through.
+    hung = driven_master(firmware_images, harness, tmp_path / "hang.jsonl", 9, i2c_hang_after=0)
+    with hung as (board, robot):
+        robot.set_joint_angles([10.0] * 9)
+        sent_at = board.now_us()
+        wait_for(lambda: any("i2c_recovered" in e for e in board.events()), timeout_s=10)
+        assert robot.status()["relay_failed"] == 1
+        robot.set_joint_angles([20.0] * 9)
+        wait_for(lambda: any("i2c_addr" in e for e in board.events()), timeout_s=10)
+        status = robot.status()
+        wait_for(lambda: board.now_us() > sent_at + 200_000, timeout_s=10)
+        trains = pulse_trains(board.events())
+    assert status["relay_failed"] == 1  # the relay after the recovery was acknowledged
+    (recovered,) = [e for e in board.events() if "i2c_recovered" in e]
+    assert recovered["i2c_recovered"] == 9
+    relayed = [e["bytes"] for e in board.events() if "i2c_addr" in e]
+    assert relayed == [[0x50, 110, *[255] * 7]]
+    # No pulse was stretched by the hang or the recovery: every pulse on every pin is
+    # exactly one of the two commands (10 deg, then 20 deg from the second update on).
+    allowed = (thesis_pulse_us(10.0), thesis_pulse_us(20.0))
+    exact_pulses(trains, SERVO_PINS, allowed, sent_at + 40_000)
+
+
+def test_a_clock_stretching_slave_still_gets_every_relay(firmware_images, harness, tmp_path):
+    # 150 us more per byte: 9 bytes x (90 + 150) us = 2.2 ms, inside the 3 ms hang limit.
+    with (
+        start_master(
+            firmware_images, harness, tmp_path / "stretch.jsonl", i2c_stretch_us=150
+        ) as board,
+        SerialRobot(9, board.port) as robot,
+    ):
+        for angle in (10.0, 20.0, 30.0):
+            robot.set_joint_angles([angle] * 9)
+            robot.advance(0.05)
+        status = robot.status()
+        sent_at = board.now_us()
+        wait_for(lambda: board.now_us() > sent_at + 100_000, timeout_s=10)
+        trains = pulse_trains(board.events())
+    assert status["relay_failed"] == 0
+    assert len([e for e in board.events() if "i2c_addr" in e]) == 3
+    exact_pulses(trains, SERVO_PINS, [thesis_pulse_us(30.0)], sent_at)
+
+
+def test_robot_run_with_link_timeout_centres_the_joints_when_the_host_goes(board):
+    done = tripod_run(board, 1.0, "--gait", TRIPOD_GAIT, "--link-timeout", "0.3")
+    assert done.returncode == 0, done.stderr
+    gone_us = board.now_us()
+    wait_for(lambda: board.now_us() > gone_us + 600_000, timeout_s=10)
+    trains = pulse_trains(board.events())
+    moving = [w for t, w in trains["9"] if t < gone_us]
+    assert max(moving) - min(moving) > 100  # the gait ran
+    # 0.3 s after the last frame every joint is back at the centre (servo 90 deg).
+    exact_pulses(trains, SERVO_PINS, [1300], gone_us + 400_000)
+    with SerialRobot(7, board.port) as robot:
+        assert robot.status()["link_lost"] == 1
+
+
+def test_a_hung_loop_is_reset_by_the_watchdog_and_the_host_is_told(
+    firmware_images, harness, tmp_path
+):
+    stuck = driven_master(firmware_images, harness, tmp_path / "wdt.jsonl", 8, hang_at_us=800_000)
+    with stuck as (board, robot):
+        robot.set_joint_angles([30.0] * 8)
+        wait_for(lambda: board.now_us() > 2_000_000, timeout_s=15)
+        with pytest.raises(BoardResetError, match="reset=watchdog"):
+            robot.status()
+        assert robot.resets == ["watchdog"]
+        assert robot.status()["reset"] == "watchdog"
+        events = board.events()
+    (hung,) = [e["t_us"] for e in events if "loop_hung" in e]
+    boots = [e["t_us"] for e in events if "registers" in e]
+    assert len(boots) == 2  # the power-on and the watchdog reset
+    # WDTCSR 0x0D: WDE with WDP2|WDP0, 0.5 s; the reset follows the hang by that much.
+    assert all(e["registers"]["WDTCSR"] == 0x0D for e in events if "registers" in e)
+    assert 450_000 <= boots[1] - hung <= 700_000, boots[1] - hung
+    # The servo interrupt kept pulsing through the hang; after the reset: centre.
+    a0 = [(t, w) for t, w in pulse_trains(events)["A0"]]
+    assert all(abs(w - thesis_pulse_us(30.0)) <= 2 for t, w in a0 if hung - 200_000 < t < hung)
+    assert all(abs(w - 1300) <= 2 for t, w in a0 if t > boots[1])
+
+
+def test_uart_framing_errors_are_counted_and_their_frames_dropped(
+    firmware_images, harness, tmp_path
+):
+    # Every 97th byte arrives without its stop bit: the UART flags it, the firmware
+    # drops and counts it, and the frame it belonged to fails its check.
+    with (
+        start_master(
+            firmware_images, harness, tmp_path / "fe.jsonl", framing_error_every=97
+        ) as board,
+        SerialRobot(8, board.port) as robot,
+    ):
+        frame = protocol.set_one(0, 10)  # 9 bytes
+        for _ in range(100):
+            robot._serial.write(frame)
+        robot._serial.flush()
+        wait_for(lambda: board.now_us() > 500_000, timeout_s=10)
+        status = robot.status(timeout_s=5)
+    # 900 bytes plus the handshake's and this query's: 9 or 10 flagged bytes
+    assert 9 <= status["framing"] <= 10, status
+    # a flagged delimiter costs nothing (each frame has one at either end), a flagged
+    # byte inside a frame costs that frame
+    assert 1 <= status["bad_frames"] <= status["framing"], status
+    assert status["overrun"] == 0
