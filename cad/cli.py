@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from hormodular import argtypes
+
 if TYPE_CHECKING:
     from hormodular.cad.pcb import Pcb
     from hormodular.cad.servo import Servo
@@ -36,13 +38,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_hardware_options(render)
     render.add_argument("--out", type=Path, required=True, help="output folder")
     render.add_argument("--prefix", default="cad-", help="file name prefix (default cad-)")
-    render.add_argument("--size", type=int, default=360, help="image size in pixels")
+    render.add_argument("--size", type=argtypes.pixels, default=360, help="image size in pixels")
     render.add_argument("--json", action="store_true", help="list the files as JSON")
     render.set_defaults(func=run_render)
 
     bench = commands.add_parser("bench", help="time building both halves of one module")
     _add_hardware_options(bench)
-    bench.add_argument("--repeats", type=int, default=3, help="timed builds (best is reported)")
+    bench.add_argument(
+        "--repeats",
+        type=argtypes.integer(minimum=1, maximum=1000),
+        default=3,
+        help="timed builds (best is reported)",
+    )
     bench.add_argument("--json", action="store_true", help="JSON on stdout")
     bench.set_defaults(func=run_bench)
 

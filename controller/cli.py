@@ -7,6 +7,8 @@ import json
 import logging
 from pathlib import Path
 
+from hormodular import argtypes
+
 log = logging.getLogger("hormodular.controller")
 
 
@@ -49,7 +51,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "hormone-bench",
         help="concurrent modules on lossy links: convergence and wrong-gait time (bench)",
     )
-    bench_parser.add_argument("--seeds", type=int, default=10)
+    bench_parser.add_argument("--seeds", type=argtypes.integer(maximum=10_000), default=10)
     bench_parser.add_argument("--duration", type=float, default=10.0, help="simulated s per run")
     bench_parser.add_argument("--lifetimes", type=int, nargs="+", default=[1, 4, 8])
     bench_parser.add_argument("--json", action="store_true", help="JSON lines on stdout")

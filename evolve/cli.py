@@ -10,6 +10,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.modules import module_exists
 
@@ -53,7 +54,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     compare.add_argument("robot", help="bundled robot name or robot file")
     _add_budget(compare)
     compare.add_argument(
-        "--seeds", type=int, nargs="+", default=[1, 2, 3], help="seeds (default 1 2 3)"
+        "--seeds", type=argtypes.seed, nargs="+", default=[1, 2, 3], help="seeds (default 1 2 3)"
     )
     compare.add_argument(
         "--optimizers",
@@ -79,10 +80,24 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 
 
 def _add_budget(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--population", type=int, default=40, help="individuals (default 40)")
-    parser.add_argument("--generations", type=int, default=16, help="generations (default 16)")
     parser.add_argument(
-        "--time", type=float, default=30.0, dest="time_s", help="seconds per evaluation (30)"
+        "--population",
+        type=argtypes.integer(maximum=10_000),
+        default=40,
+        help="individuals (default 40)",
+    )
+    parser.add_argument(
+        "--generations",
+        type=argtypes.integer(maximum=100_000),
+        default=16,
+        help="generations (default 16)",
+    )
+    parser.add_argument(
+        "--time",
+        type=argtypes.sim_seconds,
+        default=30.0,
+        dest="time_s",
+        help="seconds per evaluation (30)",
     )
     parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
 

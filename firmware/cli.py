@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options
 
 
@@ -38,7 +39,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     plot = commands.add_parser("plot", help="plot pulse widths from an emulator pulse file")
     plot.add_argument("pulses", type=Path, help="the JSON-lines file of 'firmware emulate'")
     plot.add_argument("--out", type=Path, required=True, help="picture file (.png)")
-    plot.add_argument("--seconds", type=float, default=3.0, help="time span shown (last S s)")
+    plot.add_argument(
+        "--seconds",
+        type=argtypes.number(positive=True),
+        default=3.0,
+        help="time span shown (last S s)",
+    )
     plot.set_defaults(func=run_plot)
     firmware.set_defaults(func=lambda args: _usage(firmware))
 
@@ -56,8 +62,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_protocol_options(run)
     run.add_argument("--frequency", type=float, help="oscillator Hz (default: bundled table)")
-    run.add_argument("--time", type=float, default=10.0, help="seconds to run (default 10)")
-    run.add_argument("--step", type=float, default=0.02, help="joint update period, s")
+    run.add_argument(
+        "--time",
+        type=argtypes.number(positive=True),
+        default=10.0,
+        help="seconds to run (default 10)",
+    )
+    run.add_argument(
+        "--step",
+        type=argtypes.number(positive=True, maximum=1),
+        default=0.02,
+        help="joint update period, s",
+    )
     run.add_argument("--json", action="store_true", help="print a JSON summary")
     run.set_defaults(func=run_robot)
     upload = robot_commands.add_parser(

@@ -15,13 +15,17 @@ def plot_pulses(
     """Plot pulse width against time for ``pins``: the last ``seconds`` in which they moved.
 
     Raises:
-        FirmwareError: the file holds no pulses.
+        FirmwareError: the file is missing or holds no pulses.
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    if not Path(pulses).is_file():
+        raise FirmwareError(
+            "no such pulse file (write one with 'firmware emulate --pulses')", source=str(pulses)
+        )
     trains = pulse_trains(read_events(pulses))
     shown = [p for p in pins if p in trains]
     if not shown:

@@ -8,6 +8,8 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
+from hormodular import argtypes
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``pcb`` command group."""
@@ -16,7 +18,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     build = commands.add_parser("build", help="ERC + DRC, then Gerbers, drill, BOM, renders...")
     build.add_argument("--out", type=Path, default=Path("build/pcb"), help="output folder")
-    build.add_argument("--render-size", type=int, default=1200, help="render width/height, px")
+    build.add_argument(
+        "--render-size", type=argtypes.pixels, default=1200, help="render width/height, px"
+    )
     build.add_argument(
         "--project", type=Path, default=None, help="KiCad project folder (default: pcb/project)"
     )
@@ -35,7 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     images = commands.add_parser("images", help="write the documentation renders")
     images.add_argument("--out", type=Path, default=Path("docs/img"), help="image folder")
-    images.add_argument("--size", type=int, default=640, help="width/height, px")
+    images.add_argument("--size", type=argtypes.pixels, default=640, help="width/height, px")
     images.set_defaults(func=_images)
 
     def show_help(args: argparse.Namespace) -> int:
@@ -49,9 +53,9 @@ def _build(args: argparse.Namespace) -> int:
     from hormodular.pcb.export import export_board
     from hormodular.pcb.project import PROJECT_DIR
 
-    result = export_board(
-        args.out, project_dir=args.project or PROJECT_DIR, render_size=args.render_size
-    )
+    project = args.project or PROJECT_DIR
+    _check_project(project)
+    result = export_board(args.out, project_dir=project, render_size=args.render_size)
     if args.json:
         print(
             json.dumps(
@@ -70,6 +74,22 @@ def _build(args: argparse.Namespace) -> int:
         for exported in result.files:
             print(f"{exported.path}  ({exported.description})")
     return 0
+
+
+def _check_project(project: Path) -> None:
+    """Refuse a ``--project`` folder that is missing or holds no board of this name."""
+    from hormodular.pcb.errors import PcbError
+    from hormodular.pcb.project import PROJECT_NAME
+
+    if not Path(project).is_dir():
+        raise PcbError("no such KiCad project folder", source=str(project), field="--project")
+    for suffix in (".kicad_pcb", ".kicad_sch"):
+        if not (Path(project) / f"{PROJECT_NAME}{suffix}").is_file():
+            raise PcbError(
+                f"no {PROJECT_NAME}{suffix} in this folder (write one with 'pcb generate')",
+                source=str(project),
+                field="--project",
+            )
 
 
 def _generate(args: argparse.Namespace) -> int:

@@ -8,6 +8,8 @@ import logging
 import math
 from pathlib import Path
 
+from hormodular import argtypes
+
 log = logging.getLogger("hormodular.sim")
 
 
@@ -35,9 +37,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_episode_options(render, default_time=8.0)
     render.add_argument("--out", type=Path, required=True, help=".gif or .png (filmstrip)")
     render.add_argument("--plot", type=Path, help="also draw the trajectory into this PNG")
-    render.add_argument("--fps", type=float, default=6.0, help="GIF frames per second")
-    render.add_argument("--width", type=int, default=320)
-    render.add_argument("--height", type=int, default=240)
+    render.add_argument(
+        "--fps",
+        type=argtypes.number(positive=True, maximum=100),
+        default=6.0,
+        help="GIF frames per second",
+    )
+    render.add_argument("--width", type=argtypes.pixels, default=320, help="px (320)")
+    render.add_argument("--height", type=argtypes.pixels, default=240, help="px (240)")
     from hormodular.controller.cli import add_protocol_options
 
     add_protocol_options(render)
@@ -46,7 +53,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench = sim_sub.add_parser("bench", help="wall time and real-time factor of an episode")
     bench.add_argument("robot", help="bundled robot name or robot file")
     bench.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
-    bench.add_argument("--time", type=float, default=30.0, help="simulated seconds (30)")
+    bench.add_argument(
+        "--time", type=argtypes.sim_seconds, default=30.0, help="simulated seconds (30)"
+    )
     bench.add_argument("--no-fidelity", action="store_true", help="skip the fidelity check")
     _add_servo_options(bench)
     bench.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -79,12 +88,19 @@ def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float
         default="open-loop",
         help="open-loop oscillators (default) or the hormone controller",
     )
-    parser.add_argument("--time", type=float, default=default_time, help="simulated seconds")
     parser.add_argument(
-        "--seed", type=int, default=None, help="jitter the drop pose with this seed"
+        "--time", type=argtypes.sim_seconds, default=default_time, help="simulated seconds"
+    )
+    parser.add_argument(
+        "--seed", type=argtypes.seed, default=None, help="jitter the drop pose with this seed"
     )
     parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
-    parser.add_argument("--friction", type=float, default=None, help="ground friction coefficient")
+    parser.add_argument(
+        "--friction",
+        type=argtypes.number(minimum=0),
+        default=None,
+        help="ground friction coefficient",
+    )
     _add_servo_options(parser)
 
 

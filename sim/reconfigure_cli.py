@@ -17,6 +17,7 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
+from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options
 
 log = logging.getLogger("hormodular.sim")
@@ -41,8 +42,8 @@ def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
         help="hormone protocol (default: the scenario's, usually general)",
     )
     _add_imu_option(parser)
-    parser.add_argument("--seed", type=int, default=0, help="IMU noise seed (0)")
-    parser.add_argument("--time", type=float, default=None, help="simulated seconds")
+    parser.add_argument("--seed", type=argtypes.seed, default=0, help="IMU noise seed (0)")
+    parser.add_argument("--time", type=argtypes.sim_seconds, default=None, help="simulated seconds")
     parser.add_argument("--plot", type=Path, help="draw distance, phases and events into a PNG")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.set_defaults(func=reconfigure_command)
@@ -62,7 +63,7 @@ def add_hormone_options(parser: argparse.ArgumentParser) -> None:
 def _add_imu_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--imu-noise",
-        type=float,
+        type=argtypes.number(minimum=0),
         default=None,
         metavar="DEG",
         help="read module orientations from the simulated IMU with this noise (degrees); "

@@ -106,6 +106,7 @@ class SimSettings:
             "planar_solver_iterations": self.planar_solver_iterations >= 1,
             "friction": self.friction >= 0,
             "drop_height_m": self.drop_height_m >= 0,
+            "seed": self.seed is None or 0 <= self.seed < 2**32,
             "settle_s": self.settle_s >= 0,
             "trajectory_rate_hz": self.trajectory_rate_hz > 0,
             "servo_p_gain": self.servo_p_gain > 0,
