@@ -160,6 +160,11 @@ class ModuleLayout:
         return [(self.side_connector_y_mm + u, v) for u, v in self.connector_holes_mm]
 
 
+def _side_for(cross_section_mm: float) -> float:
+    """The smallest ``side_mm`` (rounded up to 0.1 mm) whose base spans ``cross_section_mm``."""
+    return math.ceil(round((cross_section_mm - 2 * BOARD_MARGIN_MM) * 10, 6)) / 10
+
+
 def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     """Compute a module's dimensions from its servo, board and fit.
 
@@ -171,8 +176,10 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     half = CONNECTOR_PITCH_MM / 2
     hole_r = CONNECTOR_HOLE_DIAMETER_MM / 2
     if half + hole_r + MIN_WALL_MM > side / 2:
+        enough = _side_for(2 * (half + hole_r + MIN_WALL_MM))
         raise CadError(
-            f"a {side:.1f} mm base cannot hold the {CONNECTOR_PITCH_MM:.0f} mm connector square",
+            f"a {pcb.side_mm:g} mm board (a {side:.1f} mm base) cannot hold the "
+            f"{CONNECTOR_PITCH_MM:.0f} mm connector square; side_mm {enough:.1f} would be enough",
             source=pcb.name,
             field="side_mm",
         )
@@ -208,7 +215,9 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     if width > side + 0.5:
         raise CadError(
             f"board too small for the servo: the plates along the hinge axis need "
-            f"{width:.1f} mm, the {side:.1f} mm cross-section cannot hold them",
+            f"{width:.1f} mm, a {pcb.side_mm:g} mm board makes a {side:.1f} mm cross-section "
+            f"(side_mm + {2 * BOARD_MARGIN_MM:g} mm); side_mm {_side_for(width - 0.5):.1f} "
+            "would be enough",
             source=pcb.name,
             field="side_mm",
         )

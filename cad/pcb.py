@@ -10,7 +10,13 @@ import os
 from dataclasses import dataclass
 
 from hormodular.cad.errors import PcbSpecError
-from hormodular.cad.specfile import SPEC_NAME, FieldReader, builtin_spec_names, read_named_spec
+from hormodular.cad.specfile import (
+    SPEC_NAME,
+    FieldReader,
+    builtin_spec_names,
+    read_named_spec,
+    read_spec,
+)
 
 
 @dataclass(frozen=True)
@@ -51,25 +57,31 @@ def pcb_from_mapping(data: dict, *, source: str) -> Pcb:
     """Build and check a :class:`Pcb` from the mapping of a board file.
 
     Raises:
-        PcbSpecError: the first missing, unknown or inconsistent field, named.
+        PcbSpecError: every missing, unknown (with the closest known name) or mistyped
+            field of the file at once; else the first inconsistent one, named.
     """
     top = FieldReader(data, source=source, error=PcbSpecError)
+    return read_spec(top, lambda: _pcb_from_reader(top))
+
+
+def _pcb_from_reader(top: FieldReader) -> Pcb:
+    """The body of :func:`pcb_from_mapping`: read every field through ``top``."""
     name = top.text("name")
     if not SPEC_NAME.match(name):
-        raise top.fail("name", "use lower-case letters, digits, '.', '_' or '-'")
+        top.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
     description = top.text("description", required=False, default="")
     side = top.number("side_mm")
     thickness = top.number("thickness_mm")
     corner = top.number("corner_radius_mm", allow_zero=True, required=False, default=side / 20)
     if corner > side / 2:
-        raise top.fail("corner_radius_mm", f"corner radius {corner} exceeds half the side {side}")
+        top.conflict("corner_radius_mm", f"corner radius {corner} exceeds half the side {side}")
     holes = []
     for item in top.items("holes"):
         x = item.number("x_mm", positive=False)
         y = item.number("y_mm", positive=False)
         diameter = item.number("diameter_mm")
         if max(abs(x), abs(y)) + diameter / 2 > side / 2:
-            raise item.fail(
+            item.conflict(
                 "x_mm" if abs(x) >= abs(y) else "y_mm",
                 f"hole at ({x}, {y}) Ø{diameter} lies outside the {side} mm board",
             )

@@ -13,7 +13,13 @@ import os
 from dataclasses import dataclass
 
 from hormodular.cad.errors import ServoSpecError
-from hormodular.cad.specfile import SPEC_NAME, FieldReader, builtin_spec_names, read_named_spec
+from hormodular.cad.specfile import (
+    SPEC_NAME,
+    FieldReader,
+    builtin_spec_names,
+    read_named_spec,
+    read_spec,
+)
 
 
 @dataclass(frozen=True)
@@ -135,12 +141,18 @@ def servo_from_mapping(data: dict, *, source: str) -> Servo:
     """Build and check a :class:`Servo` from the mapping of a servo file.
 
     Raises:
-        ServoSpecError: the first missing, unknown or inconsistent field, named.
+        ServoSpecError: every missing, unknown (with the closest known name) or mistyped
+            field of the file at once; else the first inconsistent one, named.
     """
     top = FieldReader(data, source=source, error=ServoSpecError)
+    return read_spec(top, lambda: _servo_from_reader(top))
+
+
+def _servo_from_reader(top: FieldReader) -> Servo:
+    """The body of :func:`servo_from_mapping`: read every field through ``top``."""
     name = top.text("name")
     if not SPEC_NAME.match(name):
-        raise top.fail("name", "use lower-case letters, digits, '.', '_' or '-'")
+        top.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
     description = top.text("description", required=False, default="")
     default_pcb = top.text("default_pcb", required=False, default="skymega")
 
@@ -156,37 +168,37 @@ def servo_from_mapping(data: dict, *, source: str) -> Servo:
     tab_width = tabs.number("width_mm")
     tab_thickness = tabs.number("thickness_mm")
     if tab_height + tab_thickness > height:
-        raise tabs.fail(
+        tabs.conflict(
             "height_mm",
             f"tabs ({tab_height} + {tab_thickness} thick) stand above the body top ({height})",
         )
     if tab_length < width / 2:
-        raise tabs.fail(
+        tabs.conflict(
             "length_mm",
             f"tabs ({tab_length}) shorter than half the body width ({width}) cannot hold the servo",
         )
     if tab_length > width + 2 * tab_width:
-        raise tabs.fail("length_mm", f"tabs ({tab_length}) much wider than the body ({width})")
+        tabs.conflict("length_mm", f"tabs ({tab_length}) much wider than the body ({width})")
     tabs.reject_unknown()
 
     holes = top.section("holes")
     count = holes.integer("count")
     if count not in (2, 4):
-        raise holes.fail("count", f"must be 2 (one per tab) or 4 (two per tab), got {count}")
+        holes.invalid("count", f"must be 2 (one per tab) or 4 (two per tab), got {count}")
     radius = holes.number("radius_mm")
     hole_x = holes.number("x_mm", allow_zero=True)
     hole_y = holes.number("y_mm")
     if hole_y - radius < 0:
-        raise holes.fail("y_mm", f"hole (y {hole_y}, radius {radius}) reaches into the body")
+        holes.conflict("y_mm", f"hole (y {hole_y}, radius {radius}) reaches into the body")
     if hole_y + radius > tab_width:
-        raise holes.fail(
+        holes.conflict(
             "y_mm",
             f"hole (y {hole_y}, radius {radius}) lies outside its tab (tab width {tab_width})",
         )
     if count == 4 and hole_x == 0:
-        raise holes.fail("x_mm", "4 holes need x_mm > 0 (two holes per tab at ±x)")
+        holes.conflict("x_mm", "4 holes need x_mm > 0 (two holes per tab at ±x)")
     if hole_x + radius > tab_length / 2:
-        raise holes.fail(
+        holes.conflict(
             "x_mm",
             f"hole (x {hole_x}, radius {radius}) lies outside its tab (tab length {tab_length})",
         )
@@ -197,13 +209,13 @@ def servo_from_mapping(data: dict, *, source: str) -> Servo:
     shaft_radius = shaft.number("radius_mm")
     shaft_y = shaft.number("y_mm")
     if shaft_radius >= width / 2:
-        raise shaft.fail(
+        shaft.conflict(
             "radius_mm", f"shaft radius {shaft_radius} does not fit the body width {width}"
         )
     if not shaft_radius <= shaft_y <= length - shaft_radius:
-        raise shaft.fail("y_mm", f"shaft centre {shaft_y} lies outside the body length {length}")
+        shaft.conflict("y_mm", f"shaft centre {shaft_y} lies outside the body length {length}")
     if shaft_y < length / 2:
-        raise shaft.fail(
+        shaft.conflict(
             "y_mm",
             "measure y_mm from the body end farther from the shaft "
             f"(got {shaft_y} < half the length {length / 2})",
@@ -219,9 +231,7 @@ def servo_from_mapping(data: dict, *, source: str) -> Servo:
     names = [h.name for h in horns]
     for index, horn_name in enumerate(names):
         if horn_name in names[:index]:
-            raise ServoSpecError(
-                f"duplicate horn name {horn_name!r}", source=source, field=f"horns[{index}].name"
-            )
+            top.conflict(f"horns[{index}].name", f"duplicate horn name {horn_name!r}")
     top.reject_unknown()
     return Servo(
         name=name,
@@ -253,30 +263,30 @@ def _read_horn(item: FieldReader, horn_distance_mm: float) -> Horn:
     """One entry of ``horns``, checked against the servo's horn distance."""
     name = item.text("name")
     if not SPEC_NAME.match(name):
-        raise item.fail("name", "use lower-case letters, digits, '.', '_' or '-'")
+        item.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
     arms = item.integer("arms")
     if arms < 0 or arms > 12:
-        raise item.fail("arms", f"must be 0 (round horn) to 12, got {arms}")
+        item.invalid("arms", f"must be 0 (round horn) to 12, got {arms}")
     top_height = item.number("top_height_mm")
     top_radius = item.number("top_radius_mm")
     hub_height = item.number("hub_height_mm")
     hub_radius = item.number("hub_radius_mm")
     if hub_height > horn_distance_mm:
-        raise item.fail(
+        item.conflict(
             "hub_height_mm",
             f"hub ({hub_height}) taller than horn_distance_mm "
             f"({horn_distance_mm}) would sink into the servo",
         )
     if top_radius < hub_radius:
-        raise item.fail("top_radius_mm", f"top ({top_radius}) narrower than the hub ({hub_radius})")
+        item.conflict("top_radius_mm", f"top ({top_radius}) narrower than the hub ({hub_radius})")
     arm_length = item.number("arm_length_mm", allow_zero=arms == 0, required=arms > 0, default=0.0)
     arm_tip = item.number("arm_tip_radius_mm", allow_zero=arms == 0, required=arms > 0, default=0.0)
     if arms > 0 and arm_length <= hub_radius:
-        raise item.fail(
+        item.conflict(
             "arm_length_mm", f"arms ({arm_length}) must reach beyond the hub ({hub_radius})"
         )
     if arms > 0 and arm_tip > hub_radius * 2:
-        raise item.fail("arm_tip_radius_mm", f"arm tip ({arm_tip}) wider than the hub")
+        item.conflict("arm_tip_radius_mm", f"arm tip ({arm_tip}) wider than the hub")
     item.reject_unknown()
     return Horn(
         name=name,

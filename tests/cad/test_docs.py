@@ -47,6 +47,9 @@ def doc_folder(tmp_path, monkeypatch) -> Path:
     (tmp_path / "my-servo.yaml").write_text(servo_yaml.group(1), encoding="utf-8")
     bad = servo_yaml.group(1).replace("width_mm: 4.85", "width_mm: 0")
     (tmp_path / "bad-servo.yaml").write_text(bad, encoding="utf-8")
+    typo = servo_yaml.group(1).replace("width_mm: 12.2", "widht_mm: 12.2")
+    typo = typo.replace("mass_g: 13.4", "mass_g: -1")
+    (tmp_path / "bad-servo-typo.yaml").write_text(typo, encoding="utf-8")
     board_yaml = re.search(r"`my-board.yaml`:\n\n```yaml\n(.*?)```", text, flags=re.S)
     assert board_yaml, "docs/cad.md lost its board file example"
     (tmp_path / "my-board.yaml").write_text(board_yaml.group(1), encoding="utf-8")

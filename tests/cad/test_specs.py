@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -236,3 +237,58 @@ def test_package_import_stays_light():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     )
     assert result.stdout.split() == ["False", "False"]
+
+
+def test_a_misspelt_key_is_named_with_the_field_it_was_meant_to_be(tmp_path):
+    data = copy.deepcopy(_futaba_mapping())
+    data["body"]["widht_mm"] = data["body"].pop("width_mm")
+    with pytest.raises(ServoSpecError) as caught:
+        load_servo(_write(tmp_path, data))
+    assert caught.value.field == "body.widht_mm"
+    assert "did you mean width_mm?" in caught.value.message
+    assert "missing" in caught.value.message  # one problem, not a second "width_mm missing"
+
+
+def test_every_field_problem_of_a_file_is_reported_at_once(tmp_path):
+    data = copy.deepcopy(_futaba_mapping())
+    data["body"]["widht_mm"] = data["body"].pop("width_mm")
+    data["mass_g"] = -1
+    data["shaft"]["colour"] = "red"
+    del data["holes"]
+    data["horns"][0]["arms"] = "two"
+    with pytest.raises(ServoSpecError) as caught:
+        load_servo(_write(tmp_path, data))
+    message = caught.value.message
+    assert "5 problems" in message
+    for field in ("body.widht_mm", "mass_g", "shaft.colour", "holes", "horns[0].arms"):
+        assert f"{field}: " in message, field
+    assert "known: height_mm, radius_mm, y_mm" in message  # colour has no close match
+    assert "holes.count" not in message  # a missing section's fields are not listed again
+
+
+@pytest.mark.parametrize("side_mm", [30.0, 40.0])  # the connector square; the plates
+def test_a_board_too_small_names_the_side_that_would_do(tmp_path, side_mm):
+    from hormodular.cad import CadError, layout_for
+
+    servo = load_servo("futaba3003s")
+    board = {**_board(), "side_mm": side_mm}
+    board["holes"] = [{"x_mm": 10.0, "y_mm": 10.0, "diameter_mm": 3.0}]
+    with pytest.raises(CadError) as caught:
+        layout_for(servo, load_pcb(_write(tmp_path, board, "small.yaml")))
+    match = re.search(r"side_mm (\d+\.\d) would be enough", caught.value.message)
+    assert caught.value.field == "side_mm" and match, caught.value.message
+    enough = float(match.group(1))
+    assert enough > side_mm
+
+    def check_failed(side: float) -> str | None:
+        """Which size check refuses a board of ``side`` mm (None: it makes a module)."""
+        try:
+            layout_for(servo, load_pcb(_write(tmp_path, {**board, "side_mm": side}, "b.yaml")))
+        except CadError as error:
+            return "connector" if "connector square" in error.message else "plates"
+        return None
+
+    # The suggestion is the smallest board, to 0.1 mm, that passes this check.
+    refused = check_failed(side_mm)
+    assert check_failed(enough) != refused
+    assert check_failed(round(enough - 0.1, 1)) == refused
