@@ -17,6 +17,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 from typing import Any
@@ -149,10 +150,32 @@ def build_parts(
             "min_wall_required_mm": MIN_WALL_MM,
         },
     }
+    stale = _previous_outputs(out) - set(files)
     for relative, data in files.items():
         write_bytes_atomic(out / relative, data)
     write_json_atomic(out / "parts.json", document)
+    for relative in sorted(stale):  # another servo's horns, pieces, visual meshes
+        (out / relative).unlink(missing_ok=True)
     return document
+
+
+def _previous_outputs(out: Path) -> set[str]:
+    """The files an earlier ``build_parts`` listed in ``out/parts.json`` (relative paths).
+
+    Only what that parts.json names is claimed, so files a user keeps beside the parts
+    are never touched; a missing or unreadable parts.json claims nothing.
+    """
+    try:
+        document = json.loads((out / "parts.json").read_text(encoding="utf-8"))
+        names = {part["file"] for part in document.get("parts", [])}
+        names |= {f for pieces in document.get("collision", {}).values() for f in pieces}
+        names |= set(document.get("visual", {}).values())
+    except (OSError, ValueError, TypeError, KeyError, AttributeError):
+        return set()
+    names.add("assembly.stl")
+    inside = out.resolve()
+    # A hand-edited parts.json must not reach outside the folder.
+    return {n for n in names if isinstance(n, str) and (out / n).resolve().is_relative_to(inside)}
 
 
 def module_summary(module: REPYModule) -> dict[str, Any]:

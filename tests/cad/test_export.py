@@ -187,3 +187,22 @@ def test_too_detailed_collision_piece_fails_the_build_and_writes_nothing(tmp_pat
     assert caught.value.field == "collision"
     assert "at most 20" in caught.value.message
     assert not out.exists()
+
+
+def test_building_another_servo_into_the_folder_replaces_the_old_parts(futaba_build, tmp_path):
+    import shutil
+
+    out = tmp_path / "parts"
+    shutil.copytree(futaba_build[0], out)
+    (out / "notes.txt").write_text("mine", encoding="utf-8")  # not the command's: kept
+    (out / "visual" / "my-render.stl").write_bytes(b"solid mine\nendsolid mine\n")
+    assert main(["cad", "build", "--servo", "towerpro-sg90", "--out", str(out)]) == 0
+    document = json.loads((out / "parts.json").read_text(encoding="utf-8"))
+    assert document["servo"] == "towerpro-sg90"
+    listed = {p["file"] for p in document["parts"]} | {"assembly.stl", "parts.json"}
+    listed |= {f for pieces in document["collision"].values() for f in pieces}
+    listed |= set(document["visual"].values())
+    on_disk = {str(p.relative_to(out)) for p in out.rglob("*") if p.is_file()}
+    # The Futaba's round and 6-arm horns (which the SG90 lacks) are gone.
+    assert on_disk == listed | {"notes.txt", "visual/my-render.stl"}
+    assert not (out / "upper-round.stl").exists() and not (out / "upper-6-arm.stl").exists()
