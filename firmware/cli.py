@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from hormodular import argtypes
-from hormodular.controller.cli import add_protocol_options
+from hormodular.controller.cli import add_protocol_options, check_role_tables
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -179,7 +179,7 @@ def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> 
     return table.lookup(discovery.configuration_id)
 
 
-def _hormone_tables(args: argparse.Namespace) -> tuple[str, object, object]:
+def _hormone_tables(args: argparse.Namespace, robot: object) -> tuple[str, object, object]:
     """``(protocol, gait tables, frequency table)`` of ``robot run --controller hormone``.
 
     General (default): the bundled role tables and the ``--role-table`` files; thesis:
@@ -187,6 +187,7 @@ def _hormone_tables(args: argparse.Namespace) -> tuple[str, object, object]:
 
     Raises:
         FirmwareError: ``--role-table`` with ``--protocol thesis``.
+        ControllerError: ``--role-table`` files none of which is for ``robot``.
     """
     from hormodular.controller import (
         DEFAULT_PROTOCOL,
@@ -202,7 +203,9 @@ def _hormone_tables(args: argparse.Namespace) -> tuple[str, object, object]:
         if args.role_table:
             raise FirmwareError("role tables need --protocol general", field="--role-table")
         return protocol, bundled_gait_tables(), bundled_frequency_table()
-    tables = {**bundled_role_library(), **load_role_tables(args.role_table)}
+    given = load_role_tables(args.role_table)
+    check_role_tables(robot, given, args.role_table)
+    tables = {**bundled_role_library(), **given}
     return protocol, tables, FrequencyTable({})
 
 
@@ -233,7 +236,7 @@ def run_robot(args: argparse.Namespace) -> int:
         oscillators = oscillators_for(robot, table, frequency)
         summary.update(mode="open-loop", frequency_hz=frequency)
     else:
-        protocol, tables, frequencies = _hormone_tables(args)
+        protocol, tables, frequencies = _hormone_tables(args, robot)
         summary.update(mode="hormone", protocol=protocol)
     interface = SerialRobot(robot.joint_count, args.port)
     with interface:

@@ -237,6 +237,7 @@ def _sim_run(args: argparse.Namespace) -> int:
 
 
 def _sim_render(args: argparse.Namespace) -> int:
+    from hormodular.controller.cli import check_role_tables
     from hormodular.controller.role_table import load_role_tables
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import wave_oscillators
@@ -249,6 +250,8 @@ def _sim_render(args: argparse.Namespace) -> int:
         )
     protocol = hormone_protocol(args)
     robot, gait_table, frequency, settings, servo, wave = _episode_inputs(args)
+    role_tables = load_role_tables(args.role_table)
+    check_role_tables(robot, role_tables, args.role_table)
     if args.controller == "hormone" and protocol == "general" and not (args.gait or args.wave):
         gait_table = None  # the role tables only, as sim run
     episode = render_episode(
@@ -265,7 +268,7 @@ def _sim_render(args: argparse.Namespace) -> int:
         size=(args.width, args.height),
         oscillators=wave_oscillators(robot, *wave, frequency) if wave else None,
         protocol=protocol,
-        role_tables=load_role_tables(args.role_table),
+        role_tables=role_tables,
     )
     print(f"wrote {args.out} ({episode.distance_m:.3f} m in {episode.sim_time_s:.1f} s)")
     if args.plot:

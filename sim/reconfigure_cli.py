@@ -18,7 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from hormodular import argtypes
-from hormodular.controller.cli import add_protocol_options
+from hormodular.controller.cli import add_protocol_options, check_role_tables
 
 log = logging.getLogger("hormodular.sim")
 
@@ -119,6 +119,8 @@ def sim_run_hormone(args: argparse.Namespace) -> int:
 
     protocol = hormone_protocol(args)
     robot, gait_table, frequency, settings, servo, _ = _episode_inputs(args)
+    role_tables = load_role_tables(args.role_table)
+    check_role_tables(robot, role_tables, args.role_table)
     own_table = bool(args.gait or args.wave)
     if protocol == "general" and not own_table and (args.frequency or args.frequency_table):
         log.warning(
@@ -132,7 +134,7 @@ def sim_run_hormone(args: argparse.Namespace) -> int:
         protocol=protocol,
         imu_noise_deg=args.imu_noise,
         imu_seed=args.seed if args.seed is not None else 0,
-        role_tables=load_role_tables(args.role_table),
+        role_tables=role_tables,
         time_s=args.time,
         servo=servo,
         settings=settings,

@@ -11,6 +11,7 @@ import pytest
 from PIL import Image
 
 from hormodular.cli import main
+from hormodular.robots import load_robot
 
 REPO = Path(__file__).resolve().parents[2]
 RUN_KEYS = {
@@ -216,3 +217,22 @@ def test_bench_json_shapes(capsys):
     assert planar["speedup"] == pytest.approx(
         planar["bullet"]["wall_s"] / planar["planar"]["wall_s"], rel=0.01
     )
+
+
+@pytest.mark.parametrize("command", ["sim run", "sim render", "robot run"])
+def test_another_robots_role_table_is_refused_naming_both_signatures(command, tmp_path, capsys):
+    from hormodular.controller import discover
+
+    table = REPO / "controller" / "data" / "roles" / "role-MultiDof-7-tripod.txt"
+    argv = [*command.split(), "Kusanagi-2", "--controller", "hormone", "--role-table", str(table)]
+    argv += {
+        "sim run": ["--time", "0.2"],
+        "sim render": ["--time", "0.2", "--out", str(tmp_path / "x.gif")],
+        "robot run": ["--port", "loop://", "--time", "0.2"],
+    }[command]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    own = discover(load_robot("Kusanagi-2"), protocol="general").signature
+    other = discover(load_robot("MultiDof-7-tripod"), protocol="general").signature
+    assert "--role-table" in err and own in err and other in err
+    assert not (tmp_path / "x.gif").exists()
