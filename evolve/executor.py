@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.connection
 import os
+import threading
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
@@ -43,6 +45,25 @@ class Executor(ABC):
         self.close()
 
 
+def exit_with_parent() -> None:
+    """Worker initialiser: end this process as soon as the process that started it dies.
+
+    A ``kill -9`` of ``evolve run`` or ``evolve serve`` runs no clean-up, and pool workers
+    would evaluate on (and keep multiprocessing's resource tracker alive, since they
+    hold its pipe) for a minute or more. A daemon thread waits on the parent's sentinel
+    (a pipe the parent holds open until it dies) and exits the worker at once.
+    """
+    parent = multiprocessing.parent_process()
+    if parent is None:  # not a multiprocessing child: nothing to watch
+        return
+
+    def watch() -> None:
+        multiprocessing.connection.wait([parent.sentinel])
+        os._exit(1)  # no clean-up: the parent that would collect results is gone
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 def default_workers() -> int:
     """The number of CPU cores this process may use."""
     try:
@@ -55,7 +76,8 @@ class LocalExecutor(Executor):
     """A pool of spawned worker processes on this machine.
 
     Spawned (not forked) so every worker starts clean and opens its own physics client; the pool
-    is created on first use and reused across generations. With ``workers=1`` the items run in
+    is created on first use and reused across generations. Workers exit when this process
+    dies, even by ``kill -9`` (:func:`exit_with_parent`). With ``workers=1`` the items run in
     the calling process (no pool, no pickling), which gives the same results.
 
     Args:
@@ -77,7 +99,9 @@ class LocalExecutor(Executor):
             return [fn(item) for item in batch]
         if self._pool is None:
             context: Any = multiprocessing.get_context("spawn")
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=context)
+            self._pool = ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=context, initializer=exit_with_parent
+            )
         return list(self._pool.map(fn, batch))
 
     def close(self) -> None:

@@ -7,6 +7,7 @@ Written after every generation, each file atomically (never half-written)::
     DIR/frequency.txt   its frequency, as a frequency table keyed by configuration ID
     DIR/best.json       {"speed_cm_s", "genome", "gait_table", "frequency_hz", "seed", ...}
     DIR/state.json      everything needed to resume (written LAST: it is the commit point)
+    DIR/.lock           locked while a ``run`` or ``resume`` writes the folder (one writer)
 
 If the process dies between two writes, the other files may be one generation ahead of
 ``state.json``; resuming recomputes that generation identically and rewrites them.
@@ -14,9 +15,12 @@ If the process dies between two writes, the other files may be one generation ah
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import logging
-from collections.abc import Callable
+import os
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +40,8 @@ BEST_FILE = "best.json"
 #: The best gait re-keyed by general-protocol role ID (issue 11): a table the hormone
 #: controller finds by configuration signature, for any robot, with no code change.
 ROLE_TABLE_FILE = "role-gait-table.txt"
+#: Held (flock) by the one process writing the folder: ``run`` or ``resume``.
+LOCK_FILE = ".lock"
 
 ProgressCallback = Callable[[GenerationRecord], None]
 
@@ -135,7 +141,8 @@ def run_evolution(
     """Run a new evolution into ``out_dir``, writing the run files after every generation.
 
     Raises:
-        EvolveError: ``out_dir`` already holds a run (use :func:`resume_evolution`).
+        EvolveError: ``out_dir`` already holds a run (use :func:`resume_evolution`), or
+            another process is writing it.
     """
     out_dir = Path(out_dir)
     if (out_dir / STATE_FILE).exists():
@@ -144,10 +151,17 @@ def run_evolution(
             source=str(out_dir),
             field="out",
         )
-    evolution = Evolution(spec, evaluator=executor, fitness=fitness)
     out_dir.mkdir(parents=True, exist_ok=True)
-    write_run_files(out_dir, evolution)
-    return _drive(evolution, out_dir, progress)
+    with run_folder_lock(out_dir):
+        if (out_dir / STATE_FILE).exists():  # a second 'run' won the race for the lock
+            raise EvolveError(
+                "already holds an evolution run; use 'hormodular evolve resume'",
+                source=str(out_dir),
+                field="out",
+            )
+        evolution = Evolution(spec, evaluator=executor, fitness=fitness)
+        write_run_files(out_dir, evolution)
+        return _drive(evolution, out_dir, progress)
 
 
 def resume_evolution(
@@ -157,12 +171,53 @@ def resume_evolution(
     progress: ProgressCallback | None = None,
     fitness: FitnessFunction = evaluate_task,
 ) -> Evolution:
-    """Continue the run in ``out_dir`` from its last completed generation to the end."""
+    """Continue the run in ``out_dir`` from its last completed generation to the end.
+
+    Raises:
+        EvolveError: no run in ``out_dir``, or another process is writing it.
+    """
     out_dir = Path(out_dir)
-    state = read_state(out_dir)
-    evolution = Evolution.from_state(
-        state, evaluator=executor, fitness=fitness, source=str(out_dir / STATE_FILE)
-    )
-    log.info("resuming %s at generation %d", out_dir, evolution.generation)
-    write_run_files(out_dir, evolution)  # drop anything a killed run wrote past the state
-    return _drive(evolution, out_dir, progress)
+    read_state(out_dir)  # a folder without a run is named before any lock file is made
+    with run_folder_lock(out_dir):
+        state = read_state(out_dir)
+        evolution = Evolution.from_state(
+            state, evaluator=executor, fitness=fitness, source=str(out_dir / STATE_FILE)
+        )
+        log.info("resuming %s at generation %d", out_dir, evolution.generation)
+        write_run_files(out_dir, evolution)  # drop anything a killed run wrote past the state
+        return _drive(evolution, out_dir, progress)
+
+
+@contextlib.contextmanager
+def run_folder_lock(out_dir: Path) -> Iterator[None]:
+    """Hold the write lock of a run folder (``DIR/.lock``) for the ``with`` block.
+
+    An advisory ``flock``: the kernel drops it when the holder exits, even by
+    ``kill -9``, so a stale lock never blocks a resume. The holder's pid is written
+    into the file for the message a second writer gets.
+
+    Raises:
+        EvolveError: another process holds the lock (its pid is named).
+    """
+    path = Path(out_dir) / LOCK_FILE
+    with open(path, "a+", encoding="utf-8") as handle:
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "unknown"
+            raise EvolveError(
+                f"another process (pid {holder}) is writing this run folder; wait for it "
+                "to finish or stop it first",
+                source=str(out_dir),
+            ) from None
+        try:
+            handle.seek(0)
+            handle.truncate()
+            handle.write(f"{os.getpid()}\n")
+            handle.flush()
+            yield
+        finally:
+            handle.seek(0)
+            handle.truncate()
+            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)

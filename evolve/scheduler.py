@@ -26,7 +26,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from hormodular.errors import HormodularError
-from hormodular.evolve.executor import Executor, default_workers
+from hormodular.evolve.executor import Executor, default_workers, exit_with_parent
 from hormodular.evolve.fitness import EvaluationTask, evaluate_task
 from hormodular.evolve.runner import Evolution, RunSpec
 from hormodular.evolve.store import (
@@ -62,7 +62,8 @@ WORKER_NICENESS = 10
 
 
 def _prepare_worker() -> None:
-    """Worker initialiser: give the CPU to the service process first, import the simulator."""
+    """Worker initialiser: die with the service, give it the CPU first, import the simulator."""
+    exit_with_parent()
     try:
         os.nice(WORKER_NICENESS)
     except OSError:  # pragma: no cover - not permitted on this system

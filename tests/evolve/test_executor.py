@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -30,3 +31,61 @@ def test_worker_count_validation_and_default() -> None:
         LocalExecutor(0)
     assert error.value.field == "workers"
     assert LocalExecutor().workers == default_workers() >= 1
+
+
+def _alive(pid: int) -> bool:
+    """True while ``pid`` exists and is not a zombie."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="utf-8") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def test_workers_and_the_resource_tracker_die_with_a_killed_parent() -> None:
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = (
+        "import os, sys, time\n"
+        "from multiprocessing import resource_tracker\n"
+        "from hormodular.evolve.executor import LocalExecutor\n"
+        "from tests.evolve.test_executor import worker_pid\n"
+        "pool = LocalExecutor(2)\n"
+        "pids = set(pool.map(worker_pid, [0.3] * 4))\n"
+        "print(*pids, resource_tracker._resource_tracker._pid, flush=True)\n"
+        "time.sleep(120)\n"
+    )
+    parent = subprocess.Popen(
+        [sys.executable, "-c", script],
+        stdout=subprocess.PIPE,
+        text=True,
+        cwd=Path(__file__).resolve().parents[2],
+        start_new_session=True,
+    )
+    try:
+        pids = [int(p) for p in parent.stdout.readline().split()]
+        assert len(pids) >= 2 and all(_alive(p) for p in pids)
+        parent.send_signal(signal.SIGKILL)  # no clean-up runs in the parent
+        parent.wait(timeout=10)
+        deadline = time.monotonic() + 10
+        while any(_alive(p) for p in pids) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not [p for p in pids if _alive(p)], "workers outlived their parent"
+    finally:
+        try:
+            os.killpg(parent.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
+def worker_pid(seconds: float) -> int:
+    """Sleep a little (so both workers take items) and return this worker's pid."""
+    import os
+    import time
+
+    time.sleep(seconds)
+    return os.getpid()

@@ -178,3 +178,43 @@ def test_crash_then_resume_gives_the_uninterrupted_result(tmp_path: Path) -> Non
     whole = json.loads((tmp_path / "whole" / "state.json").read_text())
     broken = json.loads((tmp_path / "broken" / "state.json").read_text())
     assert _comparable(broken) == _comparable(whole)
+
+
+def test_a_second_writer_of_a_run_folder_is_refused_until_the_first_dies(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import subprocess
+    import sys
+
+    from hormodular.cli import main
+
+    out = tmp_path / "run"
+    run_evolution(_spec(generations=2), out, executor=LocalExecutor(1), fitness=analytic_speed)
+    holder = subprocess.Popen(  # stands for an 'evolve run --out DIR' still going
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; from pathlib import Path; "
+            "from hormodular.evolve.rundir import run_folder_lock\n"
+            "with run_folder_lock(Path(sys.argv[1])):\n"
+            "    print('locked', flush=True); time.sleep(120)",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        before = (out / "state.json").read_bytes()
+        assert main(["evolve", "resume", str(out), "--workers", "1"]) == 2
+        err = capsys.readouterr().err
+        assert f"another process (pid {holder.pid}) is writing this run folder" in err
+        assert (out / "state.json").read_bytes() == before  # nothing written
+    finally:
+        holder.kill()  # as kill -9: the kernel drops the lock with the process
+        holder.wait()
+    state = json.loads((out / "state.json").read_text())
+    state["spec"]["generations"] = 3
+    (out / "state.json").write_text(json.dumps(state))
+    resumed = resume_evolution(out, executor=LocalExecutor(1), fitness=analytic_speed)
+    assert resumed.generation == 3

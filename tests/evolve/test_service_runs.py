@@ -214,3 +214,30 @@ def test_concurrent_runs_events_and_worker_crash(start_service: Any, tmp_path: P
     assert events == ["event: generation", "event: generation", "event: end"]
     assert victim not in service.worker_pids()
     assert "a worker process died" in (tmp_path / "service.log").read_text()
+
+
+def test_workers_and_resource_tracker_die_with_a_killed_service(
+    start_service: Any, tmp_path: Path
+) -> None:
+    service = start_service(f"sqlite:///{tmp_path / 'runs.db'}")
+    workers = wait_for(lambda: len(service.worker_pids()) == 2 and service.worker_pids())
+    helpers = workers + [
+        pid
+        for pid in children_of(service.process.pid)
+        if b"resource_tracker" in Path(f"/proc/{pid}/cmdline").read_bytes()
+    ]
+    assert len(helpers) == 3, helpers  # two workers and the resource tracker
+    os.kill(service.process.pid, signal.SIGKILL)  # only the service, as a user's kill -9
+    service.process.wait(timeout=30)
+
+    def gone() -> bool:
+        return not any(Path(f"/proc/{pid}").exists() and _running(pid) for pid in helpers)
+
+    assert wait_for(gone, timeout_s=15), f"left running: {helpers}"
+
+
+def _running(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
