@@ -9,11 +9,13 @@ one-line message and exit status 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import logging
 import os
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Iterator, Sequence
 
 from hormodular import __version__
 from hormodular.errors import HormodularError
@@ -60,6 +62,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@contextlib.contextmanager
+def _one_line_warnings() -> Iterator[None]:
+    """Show warnings as ``hormodular: warning: ...``: no source path, no code line."""
+    previous = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None) -> None:
+        ours = category.__module__.startswith("hormodular")
+        text = str(message) if ours else f"{category.__name__}: {message}"
+        print(f"hormodular: warning: {text}", file=file or sys.stderr)
+
+    warnings.showwarning = show
+    try:
+        yield
+    finally:
+        warnings.showwarning = previous
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     parser = build_parser()
@@ -74,7 +93,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_USAGE
     try:
-        return int(func(args) or EXIT_OK)
+        with _one_line_warnings():
+            return int(func(args) or EXIT_OK)
     except HormodularError as error:
         print(f"hormodular: error: {error.message}", file=sys.stderr)
         return EXIT_USAGE

@@ -40,3 +40,14 @@ def test_a_closed_pipe_is_not_a_traceback() -> None:
     reader.stdout.close()  # nobody reads: the write fails with EPIPE
     _, err = reader.communicate(timeout=60)
     assert b"Traceback" not in err
+
+
+def test_a_warning_is_one_clean_line(capsys: pytest.CaptureFixture[str]) -> None:
+    # The thesis tripod gait asks for |O| + A > 90 deg on some joints.
+    argv = ["sim", "run", "MultiDof-7-tripod", "--time", "0.1"]
+    assert main(argv) == 0
+    err = [line for line in capsys.readouterr().err.splitlines() if "warning" in line.lower()]
+    assert err, "the tripod gait no longer clamps: pick another example"
+    for line in err:
+        assert line.startswith("hormodular: warning: |O| + A = "), line
+        assert ".py:" not in line and "OscillatorLimitWarning" not in line
