@@ -94,7 +94,7 @@ def _add_budget(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--time",
-        type=argtypes.sim_seconds,
+        type=argtypes.number(maximum=argtypes.MAX_SIM_SECONDS),
         default=30.0,
         dest="time_s",
         help="seconds per evaluation (30)",

@@ -391,6 +391,16 @@ class Scheduler:
                 log.exception("heartbeat failed")
 
     def _execute(self, record: RunRecord, interrupt: threading.Event) -> None:
+        spec = record.spec
+        log.info(
+            "run %s started: %s, %s, population %s, %s generations, %s s per evaluation",
+            record.id,
+            spec.get("robot"),
+            spec.get("optimizer"),
+            spec.get("population"),
+            spec.get("generations"),
+            spec.get("time_s"),
+        )
         try:
             status, error = self._drive(record, interrupt)
             if status is None:
@@ -398,7 +408,7 @@ class Scheduler:
                 log.info("run %s interrupted; it resumes from its last generation", record.id)
             else:
                 self.store.finish(record.id, self.owner, status, error=error)
-                log.info("run %s %s", record.id, status)
+                log.info("run %s %s%s", record.id, status, f": {error}" if error else "")
         except Exception:
             log.exception("run %s: cannot record its end", record.id)
         finally:
@@ -445,6 +455,13 @@ class Scheduler:
                 if not committed:
                     log.warning("run %s was taken over by another service process", record.id)
                     return None, None
+                log.info(
+                    "run %s: generation %d of %d, best %s cm/s",
+                    record.id,
+                    generation.generation,
+                    evolution.spec.generations,
+                    "-" if generation.best_cm_s is None else f"{generation.best_cm_s:.2f}",
+                )
             return DONE, None
         except RunInterrupted:
             if self._cancelled(record.id):

@@ -142,6 +142,10 @@ def serve(args: argparse.Namespace) -> int:
     # Bound here (not by uvicorn) so that --port 0 can report the port it got.
     port = listener.getsockname()[1]
     app = create_app(settings)
+    # Run lifecycle events (started, generation, done/failed/cancelled) are INFO lines
+    # of hormodular.evolve, on stderr: a service says what it runs without -v.
+    if log.getEffectiveLevel() > logging.INFO:
+        log.setLevel(logging.INFO)
     config = uvicorn.Config(app, log_level="warning", access_log=False, timeout_graceful_shutdown=5)
     print(f"hormodular evolve service on http://{args.host}:{port}/", flush=True)
     uvicorn.Server(config).run(sockets=[listener])

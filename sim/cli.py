@@ -278,21 +278,80 @@ def _sim_render(args: argparse.Namespace) -> int:
 
 
 def _sim_bench(args: argparse.Namespace) -> int:
+    from hormodular.progress import heartbeat
     from hormodular.robots import load_robot
     from hormodular.sim.benchmark import bench_bullet, bench_planar
 
     robot = load_robot(args.robot)
     servo = _servo(args)
-    if args.engine == "planar":
-        result = bench_planar(robot, time_s=args.time, servo=servo)
-    else:
-        result = bench_bullet(robot, time_s=args.time, servo=servo, fidelity=not args.no_fidelity)
+    with heartbeat("sim bench"):
+        if args.engine == "planar":
+            result = bench_planar(robot, time_s=args.time, servo=servo)
+        else:
+            result = bench_bullet(
+                robot, time_s=args.time, servo=servo, fidelity=not args.no_fidelity
+            )
     if args.json:
         print(json.dumps(_json_safe(result)))
     else:
-        for key, value in result.items():
-            print(f"{key}: {value}")
+        print(bench_text(result))
     return 0
+
+
+def bench_text(result: dict[str, object]) -> str:
+    """The benchmark result as text: ``key: value`` lines, then one table per group.
+
+    Scalars come first; mappings of numbers (one per timed episode) share one table, a row
+    each; a mapping of such mappings or a list of them becomes a table of its own.
+    """
+    scalars = [(k, v) for k, v in result.items() if not isinstance(v, dict | list)]
+    width = max((len(k) for k, _ in scalars), default=0)
+    lines = [f"{k + ':':<{width + 1}} {_cell(v)}" for k, v in scalars]
+    flat = {k: v for k, v in result.items() if isinstance(v, dict) and not _nested(v)}
+    if flat:
+        lines += ["", *_table("episode", flat)]
+    for key, value in result.items():
+        if isinstance(value, dict) and _nested(value):
+            lines += ["", f"{key}:", *_table("", value)]
+        elif isinstance(value, list) and all(isinstance(row, dict) for row in value):
+            lines += ["", f"{key}:", *_table("", {str(i + 1): row for i, row in enumerate(value)})]
+    return "\n".join(lines)
+
+
+def _nested(mapping: dict) -> bool:
+    return any(isinstance(v, dict) for v in mapping.values())
+
+
+def _table(title: str, rows: dict[str, dict]) -> list[str]:
+    """Rows named by key, one column per field any row has ("-" where a row lacks it)."""
+    columns = list(dict.fromkeys(c for row in rows.values() for c in row))
+    cells = [[title, *columns]] + [
+        [name, *(_cell(row.get(c, "-")) for c in columns)] for name, row in rows.items()
+    ]
+    widths = [max(len(line[i]) for line in cells) for i in range(len(cells[0]))]
+    return [
+        "  ".join(
+            cell.ljust(w) if i == 0 or not _numeric(cell) else cell.rjust(w)
+            for i, (cell, w) in enumerate(zip(line, widths, strict=True))
+        ).rstrip()
+        for line in cells
+    ]
+
+
+def _cell(value: object) -> str:
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return "-"
+        return f"{value:.1f}" if abs(value) >= 100 else f"{value:.4g}"
+    return "-" if value is None else str(value)
+
+
+def _numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return text == "-"
+    return True
 
 
 def _json_safe(value: object) -> object:

@@ -241,3 +241,22 @@ def _running(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
     except OSError:
         return False
+
+
+def test_the_service_logs_run_lifecycle_events(start_service: Any, tmp_path: Path) -> None:
+    service = start_service(f"sqlite:///{tmp_path / 'runs.db'}")
+    run_id = service.client.post("/api/runs", json={**TINY, "generations": 1}).json()["id"]
+    assert wait_for(lambda: finished(service.client, run_id))["status"] == "done"
+
+    def logged() -> list[str]:
+        return (tmp_path / "service.log").read_text().splitlines()
+
+    wait_for(lambda: any(f"run {run_id} done" in line for line in logged()))
+    lines = logged()
+    expected = [
+        f"run {run_id} started: MultiDof-7-tripod, de, population 6, 1 generations",
+        f"run {run_id}: generation 1 of 1, best ",
+        f"run {run_id} done",
+    ]
+    for text in expected:
+        assert any(text in line for line in lines), (text, lines[-20:])

@@ -236,3 +236,24 @@ def test_another_robots_role_table_is_refused_naming_both_signatures(command, tm
     other = discover(load_robot("MultiDof-7-tripod"), protocol="general").signature
     assert "--role-table" in err and own in err and other in err
     assert not (tmp_path / "x.gif").exists()
+
+
+def test_bench_text_is_a_readable_table() -> None:
+    from hormodular.sim.cli import bench_text
+
+    result = {
+        "robot": "Kusanagi-2",
+        "sim_time_s": 30.0,
+        "bare": {"wall_s": 0.5, "real_time_factor": 60.0},
+        "controller": {"wall_s": 0.75, "real_time_factor": 40.0, "speed_cm_s": 4.22},
+        "fidelity": [{"gait": "wave 40,0,90", "ratio": 1.035}],
+        "box_chain_floor": {"default": {"bodies": 3, "cpu_s": 0.0102}},
+    }
+    lines = bench_text(result).splitlines()
+    assert "{" not in "".join(lines) and "[" not in "".join(lines)
+    assert lines[0] == "robot:      Kusanagi-2" and lines[1] == "sim_time_s: 30"
+    header = lines.index("episode     wall_s  real_time_factor  speed_cm_s")
+    assert lines[header + 1] == "bare           0.5                60           -"
+    assert lines[header + 2] == "controller    0.75                40        4.22"
+    assert "fidelity:" in lines and "1  wave 40,0,90  1.035" in lines
+    assert "default       3  0.0102" in lines
