@@ -19,7 +19,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "id",
         help="module ID from the IDcalculator notation (or the notation of an ID)",
         description='Compute a module ID (thesis eq. 5.1) from the notation "((L,90), X, '
-        '(R, 270), X)" (entries for connectors F, R, B, L; X = free), or decode an ID.',
+        '(R, 270), X)" (entries for connectors F, R, B, L; X = free), or decode an ID '
+        "(a leg's final ID, 83521 + limb, gives its limb).",
     )
     id_parser.add_argument("notation", help='e.g. "((L,90), X, (R, 270), X)" or 82644')
     id_parser.add_argument("--json", action="store_true", help="JSON on stdout")
@@ -60,10 +61,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_id(args: argparse.Namespace) -> int:
-    """Print the ID of a notation, or the notation of an ID."""
-    from hormodular.controller.module_id import decode_module_id, id_from_notation, id_to_notation
+    """Print the ID of a notation, the notation of an ID, or the limb of a leg's final ID."""
+    from hormodular.controller.module_id import (
+        LEG_ID_BASE,
+        LEG_ID_MAX,
+        decode_module_id,
+        id_from_notation,
+        id_to_notation,
+    )
 
     text = args.notation.strip()
+    if text.isdigit() and LEG_ID_BASE <= int(text) <= LEG_ID_MAX:
+        limb = int(text) - LEG_ID_BASE
+        if args.json:
+            print(json.dumps({"id": int(text), "notation": None, "leg_limb": limb}))
+        else:
+            print(
+                f"leg of limb {limb} (a leg's final ID is {LEG_ID_BASE} + limb, thesis 6.3.3; "
+                "its topology ID is in 'discover --protocol thesis')"
+            )
+        return 0
     if text.isdigit():
         value = int(text)
         decode_module_id(value)  # validates

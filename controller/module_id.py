@@ -20,6 +20,8 @@ FREE_CONNECTOR_DIGIT = 16
 UNCONNECTED_ID = 16 * (1 + 17 + 17**2 + 17**3)
 #: Leg modules get ``LEG_ID_BASE + limb index`` from the head hormone (thesis 6.3.3).
 LEG_ID_BASE = 83521
+#: The largest leg ID: limb = the head's connector (0..3) + a shoulder's child ordinal (0..1).
+LEG_ID_MAX = LEG_ID_BASE + 4
 
 _CONNECTOR_LETTERS = "FRBL"
 
@@ -60,7 +62,11 @@ def decode_module_id(value: int) -> dict[int, tuple[int, int] | None]:
         ControllerError: ``value`` is not an ID of eq. 5.1 (0..83520).
     """
     if not isinstance(value, int) or not 0 <= value <= UNCONNECTED_ID:
-        raise ControllerError(f"{value!r} is not a module ID (0..{UNCONNECTED_ID})", field="id")
+        raise ControllerError(
+            f"{value!r} is not a module ID (0..{UNCONNECTED_ID}) nor a leg's final ID "
+            f"({LEG_ID_BASE}..{LEG_ID_MAX})",
+            field="id",
+        )
     result: dict[int, tuple[int, int] | None] = {}
     for connector in range(4):
         digit = (value // 17**connector) % 17

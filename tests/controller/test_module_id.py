@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -93,3 +94,19 @@ def test_id_command(capsys: pytest.CaptureFixture[str]) -> None:
     assert capsys.readouterr().out.strip() == "82644"
     assert main(["id", "((L,90), X, (Z, 270), X)"]) == 2
     assert "unknown connector" in capsys.readouterr().err
+
+
+def test_id_command_takes_the_leg_ids_discover_prints(capsys: pytest.CaptureFixture[str]) -> None:
+    from hormodular.controller import discover
+
+    result = discover(load_robot("MultiDof-7-tripod"), protocol="thesis")
+    legs = sorted(m.id for m in result.modules if m.role == "leg")
+    assert legs == [83522, 83523, 83524]  # 83521 + the head's connectors 1, 2, 3
+    for leg in legs:
+        assert main(["id", str(leg), "--json"]) == 0
+        shown = json.loads(capsys.readouterr().out)
+        assert shown == {"id": leg, "notation": None, "leg_limb": leg - 83521}
+    assert main(["id", "83523"]) == 0
+    assert capsys.readouterr().out.startswith("leg of limb 2 ")
+    assert main(["id", "83526"]) == 2
+    assert "nor a leg's final ID (83521..83525)" in capsys.readouterr().err
