@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import difflib
 import importlib
 import logging
 import os
@@ -42,11 +43,32 @@ log = logging.getLogger("hormodular")
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with exit status 2 and a one-line message for usage errors."""
+    """argparse with exit status 2 and a one-line message for usage errors.
+
+    A command without subcommands refuses arguments it does not know itself, with its
+    own usage line and the closest option it has (argparse would hand them up to the
+    top-level parser, which prints the top-level usage and no suggestion).
+    """
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.print_usage(sys.stderr)
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+    def parse_known_args(self, args=None, namespace=None):  # type: ignore[no-untyped-def]
+        namespace, extras = super().parse_known_args(args, namespace)
+        if extras and not self._subparsers:
+            self.error(self._unrecognized(extras))
+        return namespace, extras
+
+    def _unrecognized(self, extras: list[str]) -> str:
+        message = f"unrecognized arguments: {' '.join(extras)}"
+        options = [o for action in self._actions for o in action.option_strings]
+        for extra in extras:
+            if extra.startswith("-"):
+                guess = difflib.get_close_matches(extra.split("=", 1)[0], options, n=1)
+                if guess:
+                    return f"{message}; did you mean {guess[0]}?"
+        return message
 
 
 def build_parser() -> argparse.ArgumentParser:

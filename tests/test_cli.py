@@ -51,3 +51,27 @@ def test_a_warning_is_one_clean_line(capsys: pytest.CaptureFixture[str]) -> None
     for line in err:
         assert line.startswith("hormodular: warning: |O| + A = "), line
         assert ".py:" not in line and "OscillatorLimitWarning" not in line
+
+
+@pytest.mark.parametrize(
+    ("argv", "usage", "hint"),
+    [
+        (["sim", "run", "Kusanagi-2", "--tme", "3"], "hormodular sim run", "--time"),
+        (["cad", "build", "--out", "x", "--jsn"], "hormodular cad build", "--json"),
+        (
+            ["evolve", "run", "Kusanagi-2", "--out", "x", "--populaton=8"],
+            "hormodular evolve run",
+            "--population",
+        ),
+    ],
+)
+def test_a_mistyped_flag_gets_the_subcommands_usage_and_a_suggestion(
+    argv: list[str], usage: str, hint: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"usage: {usage} ")
+    assert err.rstrip().endswith(f"did you mean {hint}?")
+    assert f"{usage}: error: unrecognized arguments: " in err
