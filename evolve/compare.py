@@ -168,12 +168,14 @@ def compare(
         },
         "runs": runs,
         "summary": [
-            _summarise(name, [r for r in runs if r["optimizer"] == name]) for name in optimizers
+            _summarise(name, [r for r in runs if r["optimizer"] == name], target)
+            for name in optimizers
         ],
     }
 
 
-def _summarise(name: str, runs: list[dict[str, Any]]) -> dict[str, Any]:
+def _summarise(name: str, runs: list[dict[str, Any]], target: float | None) -> dict[str, Any]:
+    """One optimiser's row; ``reached_thesis`` is None when the thesis has no speed here."""
     bests = [r["best_cm_s"] for r in runs if r["best_cm_s"] is not None]
     reached = [r["evaluations_to_thesis"] for r in runs if r["evaluations_to_thesis"] is not None]
     return {
@@ -182,7 +184,7 @@ def _summarise(name: str, runs: list[dict[str, Any]]) -> dict[str, Any]:
         "best_cm_s_mean": statistics.fmean(bests) if bests else None,
         "best_cm_s_min": min(bests, default=None),
         "best_cm_s_max": max(bests, default=None),
-        "reached_thesis": len(reached),
+        "reached_thesis": None if target is None else len(reached),
         "evaluations_to_thesis_median": statistics.median(reached) if reached else None,
         "wall_s": round(sum(r["wall_s"] for r in runs), 2),
     }
@@ -205,11 +207,14 @@ def format_table(result: dict[str, Any]) -> str:
     def fmt(value: float | None) -> str:
         return "–" if value is None else f"{value:.2f}"
 
+    def reached(row: dict[str, Any]) -> str:  # no thesis speed: nothing to reach
+        return "n/a" if row["reached_thesis"] is None else f"{row['reached_thesis']}/{row['runs']}"
+
     for row in result["summary"]:
         to_thesis = row["evaluations_to_thesis_median"]
         lines.append(
             f"| {row['optimizer']} | {fmt(row['best_cm_s_mean'])} ({fmt(row['best_cm_s_min'])}–"
-            f"{fmt(row['best_cm_s_max'])}) | {row['reached_thesis']}/{row['runs']} | "
+            f"{fmt(row['best_cm_s_max'])}) | {reached(row)} | "
             f"{'–' if to_thesis is None else f'{to_thesis:g}'} | {row['wall_s']:.1f} |"
         )
     return "\n".join(lines)

@@ -56,3 +56,20 @@ def test_compare_runs_every_optimiser_with_the_same_budget() -> None:
     assert [s["optimizer"] for s in result["summary"]] == ["de", "cmaes", "scipy"]
     table = format_table(result)
     assert table.count("\n| ") == 4  # header + three optimisers
+
+
+def test_a_robot_without_a_thesis_speed_reaches_nothing() -> None:
+    result = compare(
+        "Kusanagi-2",
+        optimizers=["de"],
+        seeds=[1],
+        population=4,
+        generations=1,
+        time_s=1.0,
+        executor=LocalExecutor(1),
+        fitness=analytic_speed,
+    )
+    assert result["thesis_speed_cm_s"] is None
+    assert result["summary"][0]["reached_thesis"] is None  # not 0 of 1
+    row = format_table(result).splitlines()[-1]
+    assert row.split(" | ")[2] == "n/a" and "0/1" not in row
