@@ -25,6 +25,7 @@ from fastapi.responses import FileResponse, PlainTextResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.concurrency import run_in_threadpool
 
@@ -225,12 +226,15 @@ def create_app(
             await run_in_threadpool(executor.close)
             store.close()
 
-    app = FastAPI(
+    # FastAPI's own /docs and /redoc load Swagger UI and ReDoc from a CDN (blank offline);
+    # fastapi-offline serves the same pages with the assets it ships, under /docs-assets.
+    app = FastAPIOffline(
         title="hormodular evolve service",
         summary="Persistent, resumable gait-evolution runs",
         version="1",
         lifespan=lifespan,
         max_body_size=settings.max_upload_bytes + 64 * 1024,
+        static_url="/docs-assets",
     )
     app.include_router(_api_router())
     app.mount("/static", StaticFiles(directory=STATIC_DIR), name="static")

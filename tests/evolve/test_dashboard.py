@@ -48,6 +48,8 @@ def browser(tmp_path: Path) -> Iterator[tuple[WebDriver, Path]]:
         "--no-first-run",
         f"--user-data-dir={tmp_path / 'profile'}",
         "--window-size=1280,1040",
+        # Offline, as on a robot's laptop: only the service on loopback resolves.
+        "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
     ):
         options.add_argument(flag)
     options.add_experimental_option(
@@ -155,5 +157,25 @@ def test_dashboard_run_lifecycle(browser: tuple[WebDriver, Path], tmp_path: Path
         wait.until(lambda d: d.find_element(By.ID, "run-status").text == "cancelled")
         status = service.client.get(f"/api/runs/{long_id}", headers=headers).json()["status"]
         assert status == "cancelled"
+    finally:
+        service.stop()
+
+
+def test_api_docs_render_offline(browser: tuple[WebDriver, Path], tmp_path: Path) -> None:
+    driver, _ = browser
+    service = ServiceProcess(
+        f"sqlite:///{tmp_path / 'runs.db'}", tmp_path / "service.log", "--max-runs", "0"
+    )
+    try:
+        driver.get(service.url + "/docs")
+        wait = WebDriverWait(driver, 60, poll_frequency=0.2)
+        # Swagger UI drew the operations of the OpenAPI schema: its script and styles loaded.
+        operations = wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, ".opblock-summary-path"))
+        paths = {element.get_attribute("data-path") for element in operations}
+        assert {"/api/runs", "/api/health"} <= paths
+        styled = driver.execute_script(
+            "return getComputedStyle(document.querySelector('.opblock')).borderStyle"
+        )
+        assert styled == "solid"  # swagger-ui.css applied
     finally:
         service.stop()

@@ -218,3 +218,19 @@ def test_robot_file_upload(client: TestClient, tmp_path: Path) -> None:
     assert bad_bounds.status_code == 422 and error_fields(bad_bounds) == ["bounds"]
     binary = {"robot_file": ("x.yaml", b"\xff\xfe\x00", "application/octet-stream")}
     assert error_fields(client.post("/api/runs", data=form, files=binary)) == ["robot_file"]
+
+
+def test_docs_page_loads_every_asset_from_the_service(client: TestClient) -> None:
+    page = client.get("/docs")
+    assert page.status_code == 200 and "text/html" in page.headers["content-type"]
+    assets = re.findall(r"""(?:src|href)=["']([^"']+)["']""", page.text)
+    assert "/docs-assets/swagger-ui-bundle.js" in assets
+    assert "/docs-assets/swagger-ui.css" in assets
+    for url in assets:
+        assert url.startswith("/"), f"{url} is not served by the service"
+        fetched = client.get(url)
+        assert fetched.status_code == 200 and len(fetched.content) > 500, url
+    assert "cdn" not in page.text.lower() and "https://" not in page.text
+    redoc = client.get("/redoc")
+    assert redoc.status_code == 200 and "https://" not in redoc.text
+    assert "/docs-assets/redoc.standalone.js" in redoc.text
