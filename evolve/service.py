@@ -147,13 +147,16 @@ class GenerationOut(BaseModel):
 
 
 class BestOut(BaseModel):
-    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``."""
+    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``.
+
+    A row's module ID is an integer (as in the gait table), the parameters are numbers.
+    """
 
     speed_cm_s: float
     generation: int
     frequency_hz: float
     configuration_id: int | None
-    rows: list[list[float]]
+    rows: list[tuple[int, float, float, float]]
     gait_table: str
     frequency_table: str
     trajectory: list[list[float]] | None

@@ -234,3 +234,25 @@ def test_docs_page_loads_every_asset_from_the_service(client: TestClient) -> Non
     redoc = client.get("/redoc")
     assert redoc.status_code == 200 and "https://" not in redoc.text
     assert "/docs-assets/redoc.standalone.js" in redoc.text
+
+
+def test_best_gait_rows_give_module_ids_as_integers(client: TestClient) -> None:
+    from hormodular.evolve.service import BestOut
+
+    best = BestOut.model_validate(
+        {
+            "speed_cm_s": 9.1,
+            "generation": 3,
+            "frequency_hz": 1.0,
+            "configuration_id": 1,
+            "rows": [[31466, 40.5, -10.0, 0.0], [83523.0, 30.0, 0.0, 90.0]],
+            "gait_table": "",
+            "frequency_table": "",
+            "trajectory": None,
+        }
+    )
+    rows = json.loads(best.model_dump_json())["rows"]
+    assert rows == [[31466, 40.5, -10.0, 0.0], [83523, 30.0, 0.0, 90.0]]
+    assert all(type(row[0]) is int for row in rows)
+    schema = client.get("/openapi.json").json()["components"]["schemas"]["BestOut"]
+    assert schema["properties"]["rows"]["items"]["prefixItems"][0]["type"] == "integer"
