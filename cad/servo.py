@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from pathlib import Path
 
 from hormodular.cad.errors import ServoSpecError
 from hormodular.cad.specfile import (
     SPEC_NAME,
+    SPEC_SUFFIXES,
     FieldReader,
     builtin_spec_names,
     read_named_spec,
@@ -69,7 +71,8 @@ class Servo:
         horn_distance_mm: top face to the top of the mounted horn's hub.
         mass_g, stall_torque_nm, no_load_speed_rad_s: for the BOM and the simulator.
         horns: horn variants; the first is the default.
-        default_pcb: the board the module is usually built with.
+        default_pcb: the board the module is usually built with: a built-in name or a
+            board file (a relative path in a servo file is relative to that file).
     """
 
     name: str
@@ -155,6 +158,10 @@ def _servo_from_reader(top: FieldReader) -> Servo:
         top.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
     description = top.text("description", required=False, default="")
     default_pcb = top.text("default_pcb", required=False, default="skymega")
+    board = Path(default_pcb)
+    if board.suffix.lower() in SPEC_SUFFIXES and not board.is_absolute():
+        if not top.source.startswith("builtin:"):  # a board file beside the servo file
+            default_pcb = str(Path(top.source).parent / board)
 
     body = top.section("body")
     width = body.number("width_mm")

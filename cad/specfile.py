@@ -24,7 +24,8 @@ from hormodular.errors import HormodularError
 
 #: Names of servos, boards and horns: lower-case letters, digits, '.', '_' or '-'.
 SPEC_NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*$")
-_SPEC_SUFFIXES = {".yaml", ".yml", ".toml"}
+#: Suffixes of description files (anything else is a built-in name).
+SPEC_SUFFIXES = frozenset({".yaml", ".yml", ".toml"})
 T = TypeVar("T")
 
 
@@ -58,7 +59,7 @@ def read_named_spec(
         with resources.as_file(resource) as path:
             return read_mapping(Path(path), error), f"builtin:{text}"
     path = Path(text)
-    if path.suffix.lower() in _SPEC_SUFFIXES or path.exists():
+    if path.suffix.lower() in SPEC_SUFFIXES or path.exists():
         return read_mapping(path, error), str(path)
     raise error(
         f"unknown {noun} (built-in: {', '.join(names)}; or give a .yaml/.toml file)", source=text

@@ -70,6 +70,9 @@ def _add_servo_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--servo", default="futaba3003s", help="built-in servo (futaba3003s)")
     group.add_argument("--servo-file", type=Path, help="servo description file")
+    board = parser.add_mutually_exclusive_group()
+    board.add_argument("--pcb", help="built-in board (default: the servo's default_pcb)")
+    board.add_argument("--pcb-file", type=Path, help="board description file")
 
 
 def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float = 30.0) -> None:
@@ -106,9 +109,21 @@ def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float
 
 # ------------------------------------------------------------------ helpers
 def _servo(args: argparse.Namespace) -> object:
-    from hormodular.cad import load_servo
+    """The servo of the options, its ``default_pcb`` set to ``--pcb``/``--pcb-file`` if given.
 
-    return load_servo(args.servo_file if args.servo_file else args.servo)
+    The board travels with the servo, so every module geometry (URDF, simulation,
+    episode workers) is built around it.
+    """
+    import dataclasses
+
+    from hormodular.cad import load_pcb, load_servo
+
+    servo = load_servo(args.servo_file if args.servo_file else args.servo)
+    board = args.pcb_file.resolve() if args.pcb_file else args.pcb
+    if board is None:
+        return servo
+    load_pcb(board)  # a bad board is named now, not inside a worker
+    return dataclasses.replace(servo, default_pcb=str(board))
 
 
 def _episode_inputs(args: argparse.Namespace):

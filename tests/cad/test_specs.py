@@ -292,3 +292,16 @@ def test_a_board_too_small_names_the_side_that_would_do(tmp_path, side_mm):
     refused = check_failed(side_mm)
     assert check_failed(enough) != refused
     assert check_failed(round(enough - 0.1, 1)) == refused
+
+
+def test_a_relative_default_pcb_is_relative_to_the_servo_file(tmp_path, monkeypatch):
+    folder = tmp_path / "hardware"
+    folder.mkdir()
+    _write(folder, _board(), "my-board.yaml")
+    servo = load_servo(_write(folder, {**_futaba_mapping(), "default_pcb": "my-board.yaml"}))
+    assert servo.default_pcb == str(folder / "my-board.yaml")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # not where the board file is
+    assert load_pcb(servo.default_pcb).name == "b"
+    assert load_servo("futaba3003s").default_pcb == "skymega"  # names stay names

@@ -257,3 +257,23 @@ def test_bench_text_is_a_readable_table() -> None:
     assert lines[header + 2] == "controller    0.75                40        4.22"
     assert "fidelity:" in lines and "1  wave 40,0,90  1.035" in lines
     assert "default       3  0.0102" in lines
+
+
+def test_urdf_build_takes_a_board_file_for_an_own_servo(tmp_path, capsys):
+    import re
+
+    import yourdfpy
+
+    text = (REPO / "docs" / "cad.md").read_text(encoding="utf-8")
+    for name in ("my-servo.yaml", "my-board.yaml"):
+        body = re.search(rf"`{name}`:\n\n```yaml\n(.*?)```", text, flags=re.S).group(1)
+        (tmp_path / name).write_text(body, encoding="utf-8")
+    argv = ["urdf", "build", "Kusanagi-2", "--servo-file", str(tmp_path / "my-servo.yaml")]
+    assert main([*argv, "--out", str(tmp_path / "a")]) == 2  # its default board is too small
+    assert "side_mm 36.5 would be enough" in capsys.readouterr().err
+    argv += ["--pcb-file", str(tmp_path / "my-board.yaml"), "--out", str(tmp_path / "b")]
+    assert main(argv) == 0
+    urdf = yourdfpy.URDF.load(str(tmp_path / "b" / "Kusanagi-2.urdf"), build_scene_graph=False)
+    assert len(urdf.actuated_joints) == 2
+    with pytest.raises(SystemExit):  # one board or the other
+        main([*argv[:-1], str(tmp_path / "c"), "--pcb", "skymega"])
