@@ -34,7 +34,12 @@ def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
         description="Run a reconfiguration scenario (bundled name or YAML file) in PyBullet "
         "and report each event's detection latency and the speed before and after.",
     )
-    parser.add_argument("scenario", help="bundled scenario name or scenario file (.yaml)")
+    parser.add_argument(
+        "scenario", nargs="?", help="bundled scenario name or scenario file (.yaml)"
+    )
+    parser.add_argument(
+        "--list", action="store_true", help="list the bundled scenarios (with --json: as JSON)"
+    )
     parser.add_argument(
         "--protocol",
         choices=("general", "thesis"),
@@ -188,6 +193,10 @@ def reconfigure_command(args: argparse.Namespace) -> int:
     from hormodular.sim.reconfigure import run_scenario
     from hormodular.sim.scenario import load_scenario
 
+    if args.list:
+        return list_scenarios(json_output=args.json)
+    if args.scenario is None:
+        raise SimError("give a scenario (bundled name or .yaml file), or --list", field="SCENARIO")
     if args.imu_noise is not None and not (math.isfinite(args.imu_noise) and args.imu_noise >= 0):
         raise SimError(f"must be >= 0 degrees, got {args.imu_noise}", field="--imu-noise")
     if args.time is not None and not (math.isfinite(args.time) and args.time > 0):
@@ -229,3 +238,29 @@ def reconfigure_command(args: argparse.Namespace) -> int:
             f"  {bound:>7}  {event.speed_before_cm_s:>6.2f} -> {event.speed_after_cm_s:.2f}{mark}"
         )
     return 1 if run.failed else 0
+
+
+def list_scenarios(*, json_output: bool = False) -> int:
+    """``sim reconfigure --list``: name, robot, length and description of each bundled one."""
+    import textwrap
+
+    from hormodular.sim.scenario import bundled_scenario_names, load_scenario
+
+    scenarios = [load_scenario(name) for name in bundled_scenario_names()]
+    rows = [
+        {
+            "name": s.name,
+            "robot": s.robot.name,
+            "time_s": s.time_s,
+            "events": len(s.events),
+            "description": " ".join(s.description.split()),
+        }
+        for s in scenarios
+    ]
+    if json_output:
+        print(json.dumps(rows))
+        return 0
+    for row in rows:
+        print(f"{row['name']}: {row['robot']}, {row['time_s']:g} s, {row['events']} event(s)")
+        print(textwrap.indent(textwrap.fill(row["description"], 86), "  "))
+    return 0

@@ -277,3 +277,17 @@ def test_urdf_build_takes_a_board_file_for_an_own_servo(tmp_path, capsys):
     assert len(urdf.actuated_joints) == 2
     with pytest.raises(SystemExit):  # one board or the other
         main([*argv[:-1], str(tmp_path / "c"), "--pcb", "skymega"])
+
+
+def test_reconfigure_lists_the_bundled_scenarios(capsys):
+    from hormodular.sim.scenario import bundled_scenario_names
+
+    assert main(["sim", "reconfigure", "--list", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["name"] for r in rows] == bundled_scenario_names()
+    assert {r["robot"] for r in rows} == {"MultiDof-9-quad", "MultiDof-11-2"}
+    assert main(["sim", "reconfigure", "--list"]) == 0
+    text = capsys.readouterr().out
+    assert "tripod-quad-tripod: MultiDof-9-quad, 30 s, 2 event(s)" in text
+    assert main(["sim", "reconfigure"]) == 2
+    assert "or --list" in capsys.readouterr().err
