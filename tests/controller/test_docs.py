@@ -1,4 +1,8 @@
-"""Every ``$ hormodular ...`` example in the core docs runs and prints what the page shows."""
+"""Every ``$ hormodular ...`` example in the core docs runs and prints what the page shows.
+
+The Python examples of the pages in :data:`PYTHON_PAGES` run here too, their commented
+values compared to the digits shown.
+"""
 
 from __future__ import annotations
 
@@ -60,11 +64,48 @@ def test_example_output(
     assert status == (2 if captured.err.startswith("hormodular: error") else 0)
 
 
-@pytest.mark.parametrize(("page", "values"), [("hormones.md", 3), ("robots.md", 4)])
+def _agrees(value: object, shown: object, tolerances: list[float]) -> bool:
+    """``value`` equals ``shown``; a float to within the next of ``tolerances``."""
+    if isinstance(shown, float):
+        return isinstance(value, int | float) and abs(value - shown) <= tolerances.pop(0)
+    if isinstance(shown, tuple | list):
+        return (
+            isinstance(value, tuple | list)
+            and len(value) == len(shown)
+            and all(_agrees(v, w, tolerances) for v, w in zip(value, shown, strict=True))
+        )
+    if isinstance(shown, dict):
+        return (
+            isinstance(value, dict)
+            and value.keys() == shown.keys()
+            and all(_agrees(value[k], shown[k], tolerances) for k in shown)
+        )
+    return value == shown
+
+
+#: Pages with a Python example, how many commented lines it checks, and whether it runs
+#: physics (slow).
+PYTHON_PAGES = [
+    ("hormones.md", 3, False),
+    ("robots.md", 4, False),
+    ("sim.md", 1, True),
+    ("reconfigure.md", 1, True),
+]
+
+
+@pytest.mark.parametrize(
+    ("page", "values"),
+    [
+        pytest.param(page, values, marks=[pytest.mark.slow] if slow else [], id=page)
+        for page, values, slow in PYTHON_PAGES
+    ],
+)
 def test_python_example_of_the_page(page: str, values: int, reference_dir: Path) -> None:
     """Lines without a comment run; each commented line must evaluate to its comment.
 
-    A comment's value ends at three spaces (``# {2: (1, 0)}   explanation``).
+    A comment's value ends at three spaces (``# {2: (1, 0)}   explanation``). Integers,
+    strings and shapes must match exactly; a number with decimals agrees to within one
+    unit of its last digit shown (``0.211`` means 0.211 ± 0.001).
     """
     import ast
 
@@ -79,7 +120,9 @@ def test_python_example_of_the_page(page: str, values: int, reference_dir: Path)
         if not comment.strip():
             exec(code, namespace)
             continue
-        expected = ast.literal_eval(comment.split("   ")[0].strip())
-        assert eval(code, namespace) == expected, line
+        text = comment.split("   ")[0].strip()
+        tolerances = [10.0 ** -len(d) for d in re.findall(r"\d\.(\d+)", text)]
+        value = eval(code, namespace)
+        assert _agrees(value, ast.literal_eval(text), tolerances), f"{line}: got {value!r}"
         checked += 1
     assert checked == values

@@ -47,14 +47,42 @@ def test_every_documented_option_exists() -> None:
     assert {"--token", "--max-runs"} <= documented
 
 
+#: Results of the seeded run the page shows: compared to ``REL_TOLERANCE``. Ids, clocks and
+#: wall times differ from session to session and are compared by shape only.
+NUMBERS = {"generation", "evaluations", "best_cm_s", "mean_cm_s", "worst_cm_s"}
+NUMBERS |= {"best_speed_cm_s", "mean_speed_cm_s", "population", "generations"}
+#: The physics is deterministic for a seed; the tolerance allows another CPU's last digits.
+REL_TOLERANCE = 1e-3
+
+
+def same_numbers(documented: object, actual: object) -> None:
+    """The values of :data:`NUMBERS` keys (in nested JSON and SSE payloads) agree."""
+    if isinstance(documented, list):
+        for want, got in zip(documented, actual, strict=True):  # type: ignore[arg-type]
+            same_numbers(want, got)
+    elif isinstance(documented, dict):
+        for key, want in documented.items():
+            got = actual[key]  # type: ignore[index]
+            if key in NUMBERS and want is None:
+                assert got is None, (key, got)
+            elif key in NUMBERS:
+                assert got == pytest.approx(want, rel=REL_TOLERANCE), (key, got, want)
+            elif isinstance(want, dict | list):
+                same_numbers(want, got)
+
+
 def same_shape(documented: str, actual: str) -> None:
-    """JSON: same keys; SSE: same event sequence; text tables: same header and module IDs."""
+    """JSON: same keys and numbers; SSE: same events and numbers; gait tables: same rows.
+
+    Gait-table parameters agree to :data:`REL_TOLERANCE` (absolute 1e-3 degrees near 0).
+    """
     documented, actual = documented.strip(), actual.strip()
     status = re.search(r"\}(\d{3})$", documented)
     if status:  # curl -w '%{http_code}' after the body
         assert actual.endswith("}" + status.group(1))
     elif documented.startswith(("{", "[")):
         want, got = json.loads(documented), json.loads(actual)
+        same_numbers(want, got)
         if isinstance(want, list):
             assert len(got) == len(want)
             want, got = want[0], got[0]
@@ -62,12 +90,22 @@ def same_shape(documented: str, actual: str) -> None:
     elif "event:" in documented:
         events = re.compile(r"^event: (\w+)", re.M)
         assert events.findall(actual) == events.findall(documented)
+        payloads = re.compile(r"^data: (.*)$", re.M)
+        same_numbers(
+            [json.loads(d) for d in payloads.findall(documented)],
+            [json.loads(d) for d in payloads.findall(actual)],
+        )
     elif documented.startswith("#"):
         assert [ln for ln in actual.splitlines() if ln.startswith("#")] == [
             ln for ln in documented.splitlines() if ln.startswith("#")
         ]
-        ids = [ln.split()[0] for ln in documented.splitlines() if ln[:1].isdigit()]
-        assert [ln.split()[0] for ln in actual.splitlines() if ln[:1].isdigit()] == ids
+        rows = [ln.split() for ln in documented.splitlines() if ln[:1].isdigit()]
+        got_rows = [ln.split() for ln in actual.splitlines() if ln[:1].isdigit()]
+        assert [r[0] for r in got_rows] == [r[0] for r in rows]
+        for want_row, got_row in zip(rows, got_rows, strict=True):
+            assert [float(v) for v in got_row[1:]] == pytest.approx(
+                [float(v) for v in want_row[1:]], rel=REL_TOLERANCE, abs=1e-3
+            ), got_row[0]
     else:
         raise AssertionError(f"unexpected documented output: {documented[:80]!r}")
 
