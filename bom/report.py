@@ -107,7 +107,15 @@ def build_report(
         board=board,
         cad=cad,
     )
-    notes = _notes(robot, pricing=pricing, quantity=quantity, catalog=catalog, cad=cad, board=board)
+    notes = _notes(
+        robot,
+        servo=servo,
+        pricing=pricing,
+        quantity=quantity,
+        catalog=catalog,
+        cad=cad,
+        board=board,
+    )
     return BomReport(
         robot=robot.name,
         servo=servo,
@@ -155,6 +163,7 @@ def bom_report(
 def _notes(
     robot: RobotFacts,
     *,
+    servo: str,
     pricing: str,
     quantity: int,
     catalog: Catalog,
@@ -187,5 +196,9 @@ def _notes(
         )
         notes.append(f"price breaks for {quantity} robot(s), on each item's total order quantity")
     notes.append(f"control board parts: {board.source}")
+    if pricing == "catalog":
+        from hormodular.bom.sources import board_placement
+
+        notes.append(board_placement(servo))
     notes.append("lines marked (estimate) are estimates, not quotes")
     return tuple(notes)

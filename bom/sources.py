@@ -241,6 +241,29 @@ def pcb_board_parts(rows: list[Any], catalog: Catalog) -> tuple[Part, ...]:
     return tuple(parts)
 
 
+#: The board of pcb/project (the SkyMegaSMD-style control board) is this CAD outline.
+CONTROL_BOARD_OUTLINE = "skymega"
+
+
+def board_placement(servo: str) -> str:
+    """Which board a robot of ``servo`` modules carries and where it sits, in words."""
+    servo_spec = _api("hormodular.cad", "load_servo")(servo)
+    outline = _api("hormodular.cad", "load_pcb")(servo_spec.default_pcb)
+    main = _api("hormodular.cad", "load_pcb")(CONTROL_BOARD_OUTLINE)
+    board = (
+        f"the control board priced here is the SkyMegaSMD-style board of pcb/project "
+        f"({main.side_mm:g} x {main.side_mm:g} mm)"
+    )
+    if outline.name == main.name:
+        return f"{board}; it screws onto the base of a {servo_spec.name} module"
+    return (
+        f"{board}; {servo_spec.name} modules are built around the {outline.side_mm:g} mm "
+        f"{outline.name} outline, which has no PCB of its own and is too small for the "
+        "control board: the boards ride outside the modules (on top of a module or on a "
+        "tether), wired to the servos"
+    )
+
+
 def _api(module: str, name: str) -> Any:
     """``module.name``, or a BomError saying that part of hormodular is not installed."""
     try:

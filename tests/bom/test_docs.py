@@ -47,3 +47,15 @@ def test_console_example_runs_as_shown(index: int, tmp_path: Path) -> None:
         )
         assert result.returncode == 0, f"{command!r} failed:\n{result.stderr}"
         assert result.stdout.strip() == expected, f"output of {command!r} changed"
+
+
+def test_the_report_says_which_board_a_robot_carries_and_where() -> None:
+    from hormodular.bom.report import bom_report
+
+    sg90 = bom_report("Kusanagi-2", servo="towerpro-sg90").notes
+    (note,) = [n for n in sg90 if n.startswith("the control board priced here")]
+    assert "SkyMegaSMD-style board of pcb/project (52 x 52 mm)" in note
+    assert "35 mm skymega-mini outline, which has no PCB of its own" in note
+    assert "ride outside the modules" in note
+    futaba = bom_report("Kusanagi-2", servo="futaba3003s").notes
+    assert any("screws onto the base of a futaba3003s module" in n for n in futaba)
