@@ -139,7 +139,9 @@ class Catalog:
         known = sorted(i.servo for i in self.items.values() if i.servo)
         raise BomError(
             f"the catalog has no price for servo {servo_name!r} "
-            f"(priced servos: {', '.join(known)})",
+            f"(priced servos: {', '.join(known)}); add one with 'hormodular bom catalog "
+            "--add-servo SERVO_FILE --price EUR --out my-catalog.yaml', then pass "
+            "--catalog my-catalog.yaml",
             source=self.source,
             field=servo_name,
         )
@@ -387,3 +389,43 @@ def _optional_count(raw: Mapping[str, Any], key: str, where: str, source: str) -
 def _optional_text(raw: Mapping[str, Any], key: str) -> str | None:
     value = raw.get(key)
     return None if value is None else str(value)
+
+
+def catalog_with_servo(
+    base: str | os.PathLike[str] | None,
+    *,
+    servo: str,
+    description: str,
+    unit_price: str,
+    price_date: str,
+    source: str,
+) -> str:
+    """The YAML text of catalog ``base`` (bundled when None) plus an item pricing ``servo``.
+
+    The new item is ``servo-<servo>`` with one price break at 1. The result is checked by
+    parsing it as a catalog. Comments of ``base`` are not kept (it is re-written).
+
+    Raises:
+        BomError: ``base`` is unreadable, ``servo`` is already priced, or the price or
+            date is malformed.
+    """
+    file = Path(base) if base is not None else default_catalog_path()
+    catalog = load_catalog(file)
+    if any(item.servo == servo for item in catalog.items.values()):
+        raise BomError(f"the catalog already prices servo {servo!r}", source=str(file))
+    data = yaml.safe_load(file.read_text(encoding="utf-8"))
+    data["items"][f"servo-{servo}"] = {
+        "name": f"Servo {description or servo}",
+        "servo": servo,
+        "currency": catalog.currency,
+        "price_date": price_date,
+        "source": source,
+        "prices": [{"min_quantity": 1, "unit_price": unit_price}],
+    }
+    text = (
+        f"# hormodular parts catalog: {file.name} plus servo {servo} "
+        "(written by 'hormodular bom catalog --add-servo')\n"
+        + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+    )
+    parse_catalog(yaml.safe_load(text), source=f"{file} + servo {servo}")
+    return text

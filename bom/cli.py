@@ -15,7 +15,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     report = commands.add_parser("report", help="price a robot: line items, subtotals, total")
     report.add_argument("robot", help="bundled robot name or robot file")
-    report.add_argument("--servo", default="futaba3003s", help="servo model (default futaba3003s)")
+    servo = report.add_mutually_exclusive_group()
+    servo.add_argument("--servo", default="futaba3003s", help="servo model (default futaba3003s)")
+    servo.add_argument(
+        "--servo-file",
+        type=Path,
+        help="servo description file (priced by the catalog item for its name; see "
+        "'bom catalog --add-servo')",
+    )
     report.add_argument(
         "--quantity", type=int, default=1, metavar="N", help="price N robots (price breaks)"
     )
@@ -49,6 +56,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     catalog.add_argument(
         "--path", action="store_true", help="print the catalog file's path (to copy and edit it)"
     )
+    catalog.add_argument(
+        "--add-servo",
+        type=Path,
+        metavar="SERVO_FILE",
+        help="write the catalog plus a price for this servo file's servo to --out",
+    )
+    catalog.add_argument("--price", metavar="EUR", help="--add-servo: unit price in EUR")
+    catalog.add_argument(
+        "--price-date", metavar="YYYY-MM-DD", help="--add-servo: date of the price (today)"
+    )
+    catalog.add_argument(
+        "--source", default="entered by the user", help="--add-servo: where the price is from"
+    )
+    catalog.add_argument("--out", type=Path, help="--add-servo: catalog file to write")
     catalog.set_defaults(func=run_catalog)
 
 
@@ -66,10 +87,12 @@ def run_report(args: argparse.Namespace) -> int:
         # Only the build stage may fall back to building the CAD; a file the user names
         # must exist, or the report would silently weigh other parts.
         raise BomError("no such file", source=str(args.parts_json), field="--parts-json")
+    if args.servo_file is not None and not args.servo_file.is_file():
+        raise BomError("no such file", source=str(args.servo_file), field="--servo-file")
     catalog = load_catalog(args.catalog)
     report = bom_report(
         args.robot,
-        servo=args.servo,
+        servo=str(args.servo_file) if args.servo_file else args.servo,
         quantity=args.quantity,
         pricing=args.pricing,
         catalog=catalog,
@@ -93,6 +116,8 @@ def run_catalog(args: argparse.Namespace) -> int:
     from hormodular.bom.catalog import load_catalog
     from hormodular.bom.money import format_money
 
+    if args.add_servo is not None:
+        return _add_servo(args)
     catalog = load_catalog(args.catalog)
     if args.path:
         print(catalog.source)
@@ -158,4 +183,29 @@ def run_catalog(args: argparse.Namespace) -> int:
     console = Console(file=sys.stdout, width=160)
     console.print(table)
     console.print("* estimate, not a quote")
+    return 0
+
+
+def _add_servo(args: argparse.Namespace) -> int:
+    """``bom catalog --add-servo FILE --price EUR --out CATALOG``."""
+    import datetime as dt
+
+    from hormodular.bom.catalog import catalog_with_servo
+    from hormodular.bom.errors import BomError
+    from hormodular.cad import load_servo
+    from hormodular.fileio import write_text_atomic
+
+    if args.price is None or args.out is None:
+        raise BomError("--add-servo needs --price EUR and --out CATALOG", field="--add-servo")
+    servo = load_servo(args.add_servo)
+    text = catalog_with_servo(
+        args.catalog,
+        servo=servo.name,
+        description=servo.description,
+        unit_price=args.price,
+        price_date=args.price_date or dt.date.today().isoformat(),
+        source=args.source,
+    )
+    write_text_atomic(args.out, text)
+    print(f"wrote {args.out} (servo {servo.name} at {args.price} EUR)")
     return 0

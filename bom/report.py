@@ -89,10 +89,12 @@ def build_report(
     catalog: Catalog | None = None,
     cad: CadFacts | None = None,
     board: BoardParts | None = None,
+    servo_source: str | None = None,
 ) -> BomReport:
     """Price ``quantity`` robots from facts already gathered (no other folder is asked).
 
-    ``board`` defaults to :func:`hormodular.bom.sources.board_parts`.
+    ``board`` defaults to :func:`hormodular.bom.sources.board_parts`; ``servo_source`` is
+    the servo's file when it is not a built-in one (for the board note).
     """
     from hormodular.bom.sources import board_parts
 
@@ -110,6 +112,7 @@ def build_report(
     notes = _notes(
         robot,
         servo=servo,
+        servo_source=servo_source,
         pricing=pricing,
         quantity=quantity,
         catalog=catalog,
@@ -141,22 +144,30 @@ def bom_report(
 ) -> BomReport:
     """Price ``quantity`` of robot ``robot`` (bundled name or file) with ``servo``.
 
-    Catalog pricing weighs the printed halves from ``parts_json`` (built with
-    ``hormodular.cad`` when it is None or missing).
+    ``servo`` is a built-in servo name or a servo file (priced by the catalog item whose
+    ``servo`` is the file's ``name``). Catalog pricing weighs the printed halves from
+    ``parts_json`` (built with ``hormodular.cad`` when it is None or missing).
 
     Raises:
         HormodularError: unknown robot or servo, missing price (the message names it).
     """
-    from hormodular.bom.sources import cad_facts, robot_facts
+    from hormodular.bom.sources import cad_facts, robot_facts, servo_name
 
     catalog = catalog if catalog is not None else load_catalog()
-    catalog.servo_item(servo)  # an unpriced servo fails before any robot or CAD is read
+    name = servo_name(servo)
+    catalog.servo_item(name)  # an unpriced servo fails before any robot or CAD is read
     facts = robot_facts(robot)
     cad = None
     if pricing == "catalog":
         cad = cad_facts(servo, parts_json=parts_json)
     return build_report(
-        facts, servo=servo, quantity=quantity, pricing=pricing, catalog=catalog, cad=cad
+        facts,
+        servo=name,
+        quantity=quantity,
+        pricing=pricing,
+        catalog=catalog,
+        cad=cad,
+        servo_source=servo,
     )
 
 
@@ -164,6 +175,7 @@ def _notes(
     robot: RobotFacts,
     *,
     servo: str,
+    servo_source: str | None,
     pricing: str,
     quantity: int,
     catalog: Catalog,
@@ -199,6 +211,6 @@ def _notes(
     if pricing == "catalog":
         from hormodular.bom.sources import board_placement
 
-        notes.append(board_placement(servo))
+        notes.append(board_placement(servo_source or servo))
     notes.append("lines marked (estimate) are estimates, not quotes")
     return tuple(notes)

@@ -55,9 +55,9 @@ def builtin_servos() -> list[str]:
 def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
     """Printed-part masses and screw count of ``servo``'s module.
 
-    Reads ``parts_json`` when given and present; otherwise builds the parts with
-    ``hormodular.cad`` into a temporary folder. The upper half is the heaviest horn
-    variant (the BOM prices the dearest one).
+    ``servo`` is a built-in servo name or a servo file. Reads ``parts_json`` when given
+    and present; otherwise builds the parts with ``hormodular.cad`` into a temporary
+    folder. The upper half is the heaviest horn variant (the BOM prices the dearest one).
     """
     if parts_json is not None and parts_json.is_file():
         try:
@@ -68,11 +68,24 @@ def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
     else:
         data = _build_parts(servo)
         source = f"hormodular.cad build of {servo}"
-    return cad_facts_from_parts(data, servo=servo, source=source)
+    name = servo_name(servo)
+    return cad_facts_from_parts(data, servo=name, source=source, servo_source=servo)
 
 
-def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) -> CadFacts:
-    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema)."""
+def servo_name(servo: str) -> str:
+    """The name of a built-in servo or of the servo a servo file describes."""
+    if servo in builtin_servos():
+        return servo
+    return str(_api("hormodular.cad", "load_servo")(servo).name)
+
+
+def cad_facts_from_parts(
+    data: Mapping[str, Any], *, servo: str, source: str, servo_source: str | None = None
+) -> CadFacts:
+    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema).
+
+    ``servo_source`` is where the servo is described (its name or file; default ``servo``).
+    """
     if data.get("servo") not in (None, servo):
         raise BomError(
             f"parts.json is for servo {data.get('servo')!r}, not {servo!r}", source=source
@@ -94,7 +107,7 @@ def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) ->
     if "lower" not in halves or not uppers:
         raise BomError("parts.json needs a lower and an upper part", source=source, field="parts")
     upper = max(uppers, key=lambda p: (p.mass_g, p.name))
-    screw_count = _screw_count(data, servo, source)
+    screw_count = _screw_count(data, servo_source or servo, source)
     density, solid_fraction = _material(data, source)
     return CadFacts(
         servo=servo,

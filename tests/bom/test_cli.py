@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from decimal import Decimal
 from pathlib import Path
 
 import pytest
@@ -60,3 +61,29 @@ def test_a_bad_catalog_file_exits_2_naming_it(
     missing = tmp_path / "catalog.yaml"
     assert main(["bom", "report", "Test-2", "--catalog", str(missing), "--format", "csv"]) == 2
     assert capsys.readouterr().err.startswith(f"hormodular: error: {missing}: ")
+
+
+def test_an_own_servo_file_is_priced_from_a_catalog_entry_added_by_one_command(
+    tmp_path, capsys
+) -> None:
+    from hormodular.bom.catalog import load_catalog
+
+    servo = tmp_path / "servo.yaml"
+    bundled = Path(__file__).resolve().parents[2] / "cad" / "data" / "servos" / "towerpro-sg90.yaml"
+    servo.write_text(bundled.read_text().replace("name: towerpro-sg90", "name: my-sg90"))
+    argv = ["bom", "report", "Kusanagi-2", "--servo-file", str(servo), "--format", "json"]
+    assert main(argv) == 2
+    assert "bom catalog --add-servo" in capsys.readouterr().err  # says how to price it
+    totals = {}
+    for price in ("3.10", "4.10"):
+        catalog = tmp_path / f"catalog-{price}.yaml"
+        add = ["bom", "catalog", "--add-servo", str(servo), "--price", price, "--out", str(catalog)]
+        assert main(add) == 0
+        assert load_catalog(catalog).servo_item("my-sg90").prices[0].unit_price == Decimal(price)
+        capsys.readouterr()
+        assert main([*argv, "--catalog", str(catalog)]) == 0
+        totals[price] = Decimal(json.loads(capsys.readouterr().out)["total"])
+    # Two modules, one servo each: one euro more per servo is two euros more per robot.
+    assert totals["4.10"] - totals["3.10"] == Decimal("2.00")
+    assert main([*add[:-1], str(tmp_path / "again.yaml"), "--catalog", str(catalog)]) == 2
+    assert "already prices servo 'my-sg90'" in capsys.readouterr().err

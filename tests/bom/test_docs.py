@@ -32,8 +32,18 @@ def test_the_page_has_examples() -> None:
     assert len(_examples()) >= 2
 
 
+def _own_servo_files(folder: Path) -> None:
+    """docs/cad.md's MG90S servo (naming its board file) and board, as the page says."""
+    cad = (DOC.parent / "cad.md").read_text(encoding="utf-8")
+    for name in ("my-servo.yaml", "my-board.yaml"):
+        text = re.search(rf"`{name}`:\n\n```yaml\n(.*?)```", cad, flags=re.S).group(1)
+        text = text.replace("default_pcb: skymega-mini", "default_pcb: my-board.yaml")
+        (folder / name).write_text(text, encoding="utf-8")
+
+
 @pytest.mark.parametrize("index", range(len(_examples())))
 def test_console_example_runs_as_shown(index: int, tmp_path: Path) -> None:
+    _own_servo_files(tmp_path)
     env = dict(os.environ)
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
     for command, expected in _examples()[index]:
