@@ -32,6 +32,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--de-f", type=float, default=1.0, help="DE differential weight F (1)")
     run.add_argument("--de-cr", type=float, default=0.9, help="DE crossover rate CR (0.9)")
     run.add_argument("--sigma0", type=float, default=0.5, help="CMA-ES initial step size (0.5)")
+    servo = run.add_mutually_exclusive_group()
+    servo.add_argument("--servo", default="futaba3003s", help="built-in servo (futaba3003s)")
+    servo.add_argument("--servo-file", type=Path, help="servo description file")
+    board = run.add_mutually_exclusive_group()
+    board.add_argument("--pcb", help="built-in board (default: the servo's default_pcb)")
+    board.add_argument("--pcb-file", type=Path, help="board description file")
     _add_execution(run)
     run.set_defaults(func=_run)
 
@@ -170,6 +176,8 @@ _FLAGS = {
     "amplitude_max_deg": "--amplitude-max",
     "offset_max_deg": "--offset-max",
     "frequency_max_hz": "--frequency-max",
+    "servo": "--servo",
+    "pcb": "--pcb",
 }
 
 
@@ -210,6 +218,8 @@ def _spec_from_args(args: argparse.Namespace) -> Any:
         de_f=args.de_f,
         de_cr=args.de_cr,
         cmaes_sigma0=args.sigma0,
+        servo=str(args.servo_file.resolve()) if args.servo_file else args.servo,
+        pcb=str(args.pcb_file.resolve()) if args.pcb_file else args.pcb,
     )
 
 

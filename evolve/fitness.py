@@ -23,6 +23,8 @@ log = logging.getLogger("hormodular.evolve")
 
 #: Simulator engines an evolution may use.
 ENGINES: tuple[str, ...] = ("bullet", "planar")
+#: The servo of a run that names none (the thesis' Futaba S3003).
+DEFAULT_SERVO = "futaba3003s"
 
 
 @dataclass(frozen=True)
@@ -39,6 +41,26 @@ class EvaluationTask:
     frequency_hz: float
     time_s: float
     engine: str
+    servo: str = DEFAULT_SERVO
+    pcb: str | None = None
+
+
+@functools.lru_cache(maxsize=16)
+def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> object:
+    """The ``hormodular.cad.Servo`` of a run: a built-in name or a servo file, and its board.
+
+    ``pcb`` (a built-in board name or a board file) replaces the servo's ``default_pcb``,
+    so every module geometry of the run is built around it.
+    """
+    import dataclasses
+
+    from hormodular.cad import load_pcb, load_servo
+
+    loaded = load_servo(servo)
+    if pcb is None:
+        return loaded
+    load_pcb(pcb)  # a bad board is named here, not in the middle of a simulation
+    return dataclasses.replace(loaded, default_pcb=pcb)
 
 
 @functools.lru_cache(maxsize=16)
@@ -49,7 +71,14 @@ def _load_robot(name_or_path: str) -> Robot:
 
 
 def simulate_individual(
-    robot: str | Robot, gait_table: GaitTable, frequency_hz: float, time_s: float, engine: str
+    robot: str | Robot,
+    gait_table: GaitTable,
+    frequency_hz: float,
+    time_s: float,
+    engine: str,
+    *,
+    servo: str = DEFAULT_SERVO,
+    pcb: str | None = None,
 ) -> Episode:
     """Simulate one open-loop episode of ``gait_table``.
 
@@ -63,17 +92,31 @@ def simulate_individual(
         frequency_hz: oscillator frequency of the configuration.
         time_s: simulated evaluation time.
         engine: ``"bullet"`` or ``"planar"``.
+        servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
     """
     from hormodular.sim import evaluate_gait
 
     loaded = _load_robot(robot) if isinstance(robot, str) else robot
     return evaluate_gait(
-        loaded, gait_table, frequency_hz, time_s=time_s, engine=engine, controller="open-loop"
+        loaded,
+        gait_table,
+        frequency_hz,
+        time_s=time_s,
+        engine=engine,
+        controller="open-loop",
+        servo=load_run_servo(servo, pcb),
     )
 
 
 def evaluate_individual(
-    robot: str | Robot, gait_table: GaitTable, frequency_hz: float, time_s: float, engine: str
+    robot: str | Robot,
+    gait_table: GaitTable,
+    frequency_hz: float,
+    time_s: float,
+    engine: str,
+    *,
+    servo: str = DEFAULT_SERVO,
+    pcb: str | None = None,
 ) -> float:
     """Average speed in cm/s of ``robot`` walking ``gait_table`` open loop for ``time_s``.
 
@@ -82,7 +125,9 @@ def evaluate_individual(
     :func:`simulate_individual`). A simulation that fails (explodes, NaN) returns ``nan``,
     which every optimiser treats as the worst fitness.
     """
-    episode = simulate_individual(robot, gait_table, frequency_hz, time_s, engine)
+    episode = simulate_individual(
+        robot, gait_table, frequency_hz, time_s, engine, servo=servo, pcb=pcb
+    )
     speed = float(episode.speed_cm_s)
     if episode.failed or not math.isfinite(speed):
         log.warning("simulation of %s failed (%s Hz); scored as worst", robot, frequency_hz)
@@ -106,7 +151,15 @@ def evaluate_task(task: EvaluationTask) -> float:
         }
     )
     try:
-        return evaluate_individual(task.robot, table, task.frequency_hz, task.time_s, task.engine)
+        return evaluate_individual(
+            task.robot,
+            table,
+            task.frequency_hz,
+            task.time_s,
+            task.engine,
+            servo=task.servo,
+            pcb=task.pcb,
+        )
     except (HormodularError, ImportError):
         raise
     except Exception:

@@ -34,7 +34,13 @@ def best_trajectory(run_dir: Path) -> np.ndarray | None:
         }
     )
     episode = simulate_individual(
-        spec.load_robot(), table, best["frequency_hz"], spec.time_s, spec.engine
+        spec.load_robot(),
+        table,
+        best["frequency_hz"],
+        spec.time_s,
+        spec.engine,
+        servo=spec.servo,
+        pcb=spec.pcb,
     )
     return None if episode.failed else episode.trajectory
 

@@ -25,7 +25,13 @@ import numpy as np
 from hormodular.errors import HormodularError
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.executor import Executor
-from hormodular.evolve.fitness import ENGINES, EvaluationTask, evaluate_task
+from hormodular.evolve.fitness import (
+    DEFAULT_SERVO,
+    ENGINES,
+    EvaluationTask,
+    evaluate_task,
+    load_run_servo,
+)
 from hormodular.evolve.genome import GaitBounds, GaitGenome, thesis_bounds
 from hormodular.evolve.optimizer import OPTIMIZERS, Optimizer, make_optimizer, optimizer_from_state
 
@@ -56,6 +62,10 @@ class RunSpec:
         bounds: parameter limits; ``None`` = thesis Table 7.1 for this robot.
         de_f, de_cr: DE differential weight and crossover rate (thesis: 1, 0.9).
         cmaes_sigma0: CMA-ES initial step size in gene units.
+        servo: the modules' servo, a built-in name or a servo file (an absolute path, so a
+            resumed run finds it).
+        pcb: the modules' board, a built-in name or a board file; ``None`` = the servo's
+            ``default_pcb``.
 
     Raises:
         EvolveError: naming the field at fault (``population``, ``time_s``, ``robot``...).
@@ -72,6 +82,8 @@ class RunSpec:
     de_f: float = 1.0
     de_cr: float = 0.9
     cmaes_sigma0: float = 0.5
+    servo: str = DEFAULT_SERVO
+    pcb: str | None = None
 
     def __post_init__(self) -> None:
         if self.optimizer not in OPTIMIZERS:
@@ -104,6 +116,13 @@ class RunSpec:
         if not self.robot or not str(self.robot).strip():
             raise EvolveError("no robot given", field="robot")
         self.load_robot()
+        if self.servo != DEFAULT_SERVO or self.pcb is not None:
+            # Refuse a servo, board or pair that cannot make a module before any worker
+            # starts (the CAD is only imported for runs that name their hardware).
+            from hormodular.cad import layout_for, load_pcb
+
+            servo = load_run_servo(self.servo, self.pcb)
+            layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
 
     def load_robot(self) -> Robot:
         """Load the robot; an unknown name or bad file becomes an EvolveError on ``robot``."""
@@ -214,6 +233,8 @@ def make_task(genome: GaitGenome, genes: np.ndarray, spec: RunSpec) -> Evaluatio
         frequency_hz=frequency,
         time_s=float(spec.time_s),
         engine=spec.engine,
+        servo=spec.servo,
+        pcb=spec.pcb,
     )
 
 

@@ -263,7 +263,15 @@ def best_trajectory(task: EvaluationTask) -> list[list[float]]:
             for module_id, a, o, p in task.rows
         }
     )
-    episode = simulate_individual(task.robot, table, task.frequency_hz, task.time_s, task.engine)
+    episode = simulate_individual(
+        task.robot,
+        table,
+        task.frequency_hz,
+        task.time_s,
+        task.engine,
+        servo=task.servo,
+        pcb=task.pcb,
+    )
     path = np.asarray(episode.trajectory, dtype=float).reshape(-1, 4)
     if len(path) > TRAJECTORY_POINTS:
         keep = np.unique(np.linspace(0, len(path) - 1, TRAJECTORY_POINTS).round().astype(int))
