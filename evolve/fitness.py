@@ -128,6 +128,11 @@ def evaluate_individual(
     episode = simulate_individual(
         robot, gait_table, frequency_hz, time_s, engine, servo=servo, pcb=pcb
     )
+    return _scored(episode, robot, frequency_hz)
+
+
+def _scored(episode: Episode, robot: object, frequency_hz: float) -> float:
+    """The episode's speed in cm/s, or ``nan`` (logged) when its simulation failed."""
     speed = float(episode.speed_cm_s)
     if episode.failed or not math.isfinite(speed):
         log.warning("simulation of %s failed (%s Hz); scored as worst", robot, frequency_hz)
@@ -135,13 +140,8 @@ def evaluate_individual(
     return speed
 
 
-def evaluate_task(task: EvaluationTask) -> float:
-    """Worker entry point: decode ``task`` and return :func:`evaluate_individual`.
-
-    An unexpected exception inside the simulator is logged and scored as a failed evaluation
-    (``nan``) so one bad individual cannot stop a run; bad input (a
-    :class:`~hormodular.errors.HormodularError`) and a missing simulator still propagate.
-    """
+def simulate_task(task: EvaluationTask) -> Episode:
+    """Simulate the episode of ``task``: its gait rows on its robot, servo and board."""
     from hormodular.controller import GaitParameters, GaitTable
 
     table = GaitTable(
@@ -150,16 +150,26 @@ def evaluate_task(task: EvaluationTask) -> float:
             for module_id, a, o, p in task.rows
         }
     )
+    return simulate_individual(
+        task.robot,
+        table,
+        task.frequency_hz,
+        task.time_s,
+        task.engine,
+        servo=task.servo,
+        pcb=task.pcb,
+    )
+
+
+def evaluate_task(task: EvaluationTask) -> float:
+    """Worker entry point: :func:`simulate_task` scored as :func:`evaluate_individual` does.
+
+    An unexpected exception inside the simulator is logged and scored as a failed evaluation
+    (``nan``) so one bad individual cannot stop a run; bad input (a
+    :class:`~hormodular.errors.HormodularError`) and a missing simulator still propagate.
+    """
     try:
-        return evaluate_individual(
-            task.robot,
-            table,
-            task.frequency_hz,
-            task.time_s,
-            task.engine,
-            servo=task.servo,
-            pcb=task.pcb,
-        )
+        return _scored(simulate_task(task), task.robot, task.frequency_hz)
     except (HormodularError, ImportError):
         raise
     except Exception:

@@ -254,24 +254,9 @@ def best_trajectory(task: EvaluationTask) -> list[list[float]]:
     so the path is the one that earned the stored speed); thinned to at most
     :data:`TRAJECTORY_POINTS` rows.
     """
-    from hormodular.controller import GaitParameters, GaitTable
-    from hormodular.evolve.fitness import simulate_individual
+    from hormodular.evolve.fitness import simulate_task
 
-    table = GaitTable(
-        entries={
-            module_id: GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p)
-            for module_id, a, o, p in task.rows
-        }
-    )
-    episode = simulate_individual(
-        task.robot,
-        table,
-        task.frequency_hz,
-        task.time_s,
-        task.engine,
-        servo=task.servo,
-        pcb=task.pcb,
-    )
+    episode = simulate_task(task)
     path = np.asarray(episode.trajectory, dtype=float).reshape(-1, 4)
     if len(path) > TRAJECTORY_POINTS:
         keep = np.unique(np.linspace(0, len(path) - 1, TRAJECTORY_POINTS).round().astype(int))

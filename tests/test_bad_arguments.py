@@ -14,6 +14,7 @@ import pytest
 from hormodular import argtypes
 from hormodular.cli import main
 
+ROBOT_RUN = ["robot", "run", "Kusanagi-2", "--port", "loop://", "--controller", "hormone"]
 #: (arguments, words the message must hold). ``{tmp}`` is a fresh folder.
 BAD = [
     (["sim", "run", "Kusanagi-2", "--wave", "60,0,120", "--seed", "-1"], "--seed"),
@@ -39,34 +40,8 @@ BAD = [
     ),
     (["hormone-bench", "--seeds", "99999999999"], "--seeds"),
     (["firmware", "plot", "{tmp}/x.jsonl", "--out", "{tmp}/f.png", "--seconds", "-1"], "--seconds"),
-    (
-        [
-            "robot",
-            "run",
-            "Kusanagi-2",
-            "--port",
-            "loop://",
-            "--controller",
-            "hormone",
-            "--time",
-            "-1",
-        ],
-        "--time",
-    ),
-    (
-        [
-            "robot",
-            "run",
-            "Kusanagi-2",
-            "--port",
-            "loop://",
-            "--controller",
-            "hormone",
-            "--step",
-            "0",
-        ],
-        "--step",
-    ),
+    ([*ROBOT_RUN, "--time", "-1"], "--time"),
+    ([*ROBOT_RUN, "--step", "0"], "--step"),
     (["pcb", "build", "--render-size", "0", "--out", "{tmp}/pcb"], "--render-size"),
     (["pcb", "images", "--size", "-1", "--out", "{tmp}/img"], "--size"),
 ]
