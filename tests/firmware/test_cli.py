@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from importlib import resources
+from pathlib import Path
 
 import pytest
 
@@ -41,8 +42,12 @@ def test_robot_run_protocol_options_belong_to_the_hormone_controller(capsys, tmp
     hormone = [*run, "--controller", "hormone", "--role-table", str(table)]
     assert main([*hormone, "--protocol", "thesis"]) == 2
     assert "role tables need --protocol general" in capsys.readouterr().err
-    # The default (general) protocol takes the role table; then the port is missing.
+    # A table for another configuration is refused before the port is opened.
     assert main(hormone) == 2
+    assert "no role table for this robot" in capsys.readouterr().err
+    # The default (general) protocol takes this robot's role table; then the port is missing.
+    own = Path(__file__).resolve().parents[2] / "controller/data/roles/role-MultiDof-7-tripod.txt"
+    assert main([*run, "--controller", "hormone", "--role-table", str(own)]) == 2
     assert "/dev/no-such-tty: cannot open" in capsys.readouterr().err
 
 
