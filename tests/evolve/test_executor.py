@@ -42,6 +42,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.slow  # a parent process and two spawned workers: about 10 s
 def test_workers_and_the_resource_tracker_die_with_a_killed_parent() -> None:
     import os
     import signal
