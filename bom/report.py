@@ -92,10 +92,12 @@ def build_report(
     catalog: Catalog | None = None,
     cad: CadFacts | None = None,
     board: BoardParts | None = None,
+    servo_source: str | None = None,
 ) -> BomReport:
     """Price ``quantity`` robots from facts already gathered (no other folder is asked).
 
-    ``board`` defaults to :func:`hormodular.bom.sources.board_parts`.
+    ``board`` defaults to :func:`hormodular.bom.sources.board_parts`; ``servo_source`` is
+    the servo's file when it is not a built-in one (for the board note).
     """
     from hormodular.bom.sources import board_parts
 
@@ -110,7 +112,16 @@ def build_report(
         board=board,
         cad=cad,
     )
-    notes = _notes(robot, pricing=pricing, quantity=quantity, catalog=catalog, cad=cad, board=board)
+    notes = _notes(
+        robot,
+        servo=servo,
+        servo_source=servo_source,
+        pricing=pricing,
+        quantity=quantity,
+        catalog=catalog,
+        cad=cad,
+        board=board,
+    )
     return BomReport(
         robot=robot.name,
         servo=servo,
@@ -139,19 +150,21 @@ def bom_report(
 ) -> BomReport:
     """Price ``quantity`` of robot ``robot`` (bundled name or file) with ``servo``.
 
-    Catalog pricing weighs the printed halves from ``parts_json`` (built with
-    ``hormodular.cad`` when it is None or missing), or with PrusaSlicer's grams from
-    the print plan ``print_plan`` (a print.json or its folder), or, with
-    ``slice_parts``, from slicing the halves now (the CAD estimate stays when
+    ``servo`` is a built-in servo name or a servo file (priced by the catalog item whose
+    ``servo`` is the file's ``name``). Catalog pricing weighs the printed halves from
+    ``parts_json`` (built with ``hormodular.cad`` when it is None or missing), or with
+    PrusaSlicer's grams from the print plan ``print_plan`` (a print.json or its folder), or,
+    with ``slice_parts``, from slicing the halves now (the CAD estimate stays when
     PrusaSlicer is not installed; the notes say which).
 
     Raises:
         HormodularError: unknown robot or servo, missing price (the message names it).
     """
-    from hormodular.bom.sources import cad_facts, plan_facts, robot_facts, sliced_facts
+    from hormodular.bom.sources import cad_facts, plan_facts, robot_facts, servo_name, sliced_facts
 
     catalog = catalog if catalog is not None else load_catalog()
-    catalog.servo_item(servo)  # an unpriced servo fails before any robot or CAD is read
+    name = servo_name(servo)
+    catalog.servo_item(name)  # an unpriced servo fails before any robot or CAD is read
     facts = robot_facts(robot)
     cad = None
     if pricing == "catalog":
@@ -159,15 +172,23 @@ def bom_report(
         if print_plan is not None:
             cad = plan_facts(cad, print_plan)
         elif slice_parts:
-            cad = sliced_facts(cad)
+            cad = sliced_facts(cad, servo)
     return build_report(
-        facts, servo=servo, quantity=quantity, pricing=pricing, catalog=catalog, cad=cad
+        facts,
+        servo=name,
+        quantity=quantity,
+        pricing=pricing,
+        catalog=catalog,
+        cad=cad,
+        servo_source=servo,
     )
 
 
 def _notes(
     robot: RobotFacts,
     *,
+    servo: str,
+    servo_source: str | None,
     pricing: str,
     quantity: int,
     catalog: Catalog,
@@ -208,6 +229,10 @@ def _notes(
         )
         notes.append(f"price breaks for {quantity} robot(s), on each item's total order quantity")
     notes.append(f"control board parts: {board.source}")
+    if pricing == "catalog":
+        from hormodular.bom.sources import board_placement
+
+        notes.append(board_placement(servo_source or servo))
     notes.append("lines marked (estimate) are estimates, not quotes")
     return tuple(notes)
 
