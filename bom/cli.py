@@ -15,7 +15,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     report = commands.add_parser("report", help="price a robot: line items, subtotals, total")
     report.add_argument("robot", help="bundled robot name or robot file")
-    report.add_argument("--servo", default="futaba3003s", help="servo model (default futaba3003s)")
+    servo = report.add_mutually_exclusive_group()
+    servo.add_argument("--servo", default="futaba3003s", help="servo model (default futaba3003s)")
+    servo.add_argument(
+        "--servo-file",
+        type=Path,
+        help="servo description file (priced by the catalog item for its name; see "
+        "'bom catalog --add-servo')",
+    )
     report.add_argument(
         "--quantity", type=int, default=1, metavar="N", help="price N robots (price breaks)"
     )
@@ -39,6 +46,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="CAD parts.json of the servo (default: build the CAD parts)",
     )
+    masses = report.add_mutually_exclusive_group()
+    masses.add_argument(
+        "--print-plan",
+        type=Path,
+        default=None,
+        help="weigh the printed halves with PrusaSlicer's grams from this print.json "
+        "(hormodular cad print) or its folder",
+    )
+    masses.add_argument(
+        "--slice",
+        action="store_true",
+        help="slice the printed halves with PrusaSlicer now (CAD estimate without it)",
+    )
     report.set_defaults(func=run_report)
 
     catalog = commands.add_parser("catalog", help="list the catalog's items and prices")
@@ -49,6 +69,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     catalog.add_argument(
         "--path", action="store_true", help="print the catalog file's path (to copy and edit it)"
     )
+    catalog.add_argument(
+        "--add-servo",
+        type=Path,
+        metavar="SERVO_FILE",
+        help="write the catalog plus a price for this servo file's servo to --out",
+    )
+    catalog.add_argument("--price", metavar="EUR", help="--add-servo: unit price in EUR")
+    catalog.add_argument(
+        "--price-date", metavar="YYYY-MM-DD", help="--add-servo: date of the price (today)"
+    )
+    catalog.add_argument(
+        "--source", default="entered by the user", help="--add-servo: where the price is from"
+    )
+    catalog.add_argument("--out", type=Path, help="--add-servo: catalog file to write")
     catalog.set_defaults(func=run_catalog)
 
 
@@ -66,14 +100,20 @@ def run_report(args: argparse.Namespace) -> int:
         # Only the build stage may fall back to building the CAD; a file the user names
         # must exist, or the report would silently weigh other parts.
         raise BomError("no such file", source=str(args.parts_json), field="--parts-json")
+    if args.print_plan is not None and not args.print_plan.exists():
+        raise BomError("no such file or folder", source=str(args.print_plan), field="--print-plan")
+    if args.servo_file is not None and not args.servo_file.is_file():
+        raise BomError("no such file", source=str(args.servo_file), field="--servo-file")
     catalog = load_catalog(args.catalog)
     report = bom_report(
         args.robot,
-        servo=args.servo,
+        servo=str(args.servo_file) if args.servo_file else args.servo,
         quantity=args.quantity,
         pricing=args.pricing,
         catalog=catalog,
         parts_json=args.parts_json,
+        print_plan=args.print_plan,
+        slice_parts=args.slice,
     )
     text = render(report, args.format)
     if args.chart is not None:
@@ -93,6 +133,8 @@ def run_catalog(args: argparse.Namespace) -> int:
     from hormodular.bom.catalog import load_catalog
     from hormodular.bom.money import format_money
 
+    if args.add_servo is not None:
+        return _add_servo(args)
     catalog = load_catalog(args.catalog)
     if args.path:
         print(catalog.source)
@@ -158,4 +200,29 @@ def run_catalog(args: argparse.Namespace) -> int:
     console = Console(file=sys.stdout, width=160)
     console.print(table)
     console.print("* estimate, not a quote")
+    return 0
+
+
+def _add_servo(args: argparse.Namespace) -> int:
+    """``bom catalog --add-servo FILE --price EUR --out CATALOG``."""
+    import datetime as dt
+
+    from hormodular.bom.catalog import catalog_with_servo
+    from hormodular.bom.errors import BomError
+    from hormodular.cad import load_servo
+    from hormodular.fileio import write_text_atomic
+
+    if args.price is None or args.out is None:
+        raise BomError("--add-servo needs --price EUR and --out CATALOG", field="--add-servo")
+    servo = load_servo(args.add_servo)
+    text = catalog_with_servo(
+        args.catalog,
+        servo=servo.name,
+        description=servo.description,
+        unit_price=args.price,
+        price_date=args.price_date or dt.date.today().isoformat(),
+        source=args.source,
+    )
+    write_text_atomic(args.out, text)
+    print(f"wrote {args.out} (servo {servo.name} at {args.price} EUR)")
     return 0

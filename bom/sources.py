@@ -63,9 +63,9 @@ def builtin_servos() -> list[str]:
 def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
     """Printed-part masses and screw count of ``servo``'s module.
 
-    Reads ``parts_json`` when given and present; otherwise builds the parts with
-    ``hormodular.cad`` into a temporary folder. The upper half is the heaviest horn
-    variant (the BOM prices the dearest one).
+    ``servo`` is a built-in servo name or a servo file. Reads ``parts_json`` when given
+    and present; otherwise builds the parts with ``hormodular.cad`` into a temporary
+    folder. The upper half is the heaviest horn variant (the BOM prices the dearest one).
     """
     if parts_json is not None and parts_json.is_file():
         try:
@@ -76,11 +76,24 @@ def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
     else:
         data = _build_parts(servo)
         source = f"hormodular.cad build of {servo}"
-    return cad_facts_from_parts(data, servo=servo, source=source)
+    name = servo_name(servo)
+    return cad_facts_from_parts(data, servo=name, source=source, servo_source=servo)
 
 
-def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) -> CadFacts:
-    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema)."""
+def servo_name(servo: str) -> str:
+    """The name of a built-in servo or of the servo a servo file describes."""
+    if servo in builtin_servos():
+        return servo
+    return str(_api("hormodular.cad", "load_servo")(servo).name)
+
+
+def cad_facts_from_parts(
+    data: Mapping[str, Any], *, servo: str, source: str, servo_source: str | None = None
+) -> CadFacts:
+    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema).
+
+    ``servo_source`` is where the servo is described (its name or file; default ``servo``).
+    """
     if data.get("servo") not in (None, servo):
         raise BomError(
             f"parts.json is for servo {data.get('servo')!r}, not {servo!r}", source=source
@@ -102,7 +115,7 @@ def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) ->
     if "lower" not in halves or not uppers:
         raise BomError("parts.json needs a lower and an upper part", source=source, field="parts")
     upper = max(uppers, key=lambda p: (p.mass_g, p.name))
-    screw_count = _screw_count(data, servo, source)
+    screw_count = _screw_count(data, servo_source or servo, source)
     density, solid_fraction = _material(data, source)
     return CadFacts(
         servo=servo,
@@ -158,6 +171,83 @@ def _hardware_id(what: str, entry: Any, source: str, where: str) -> str | None:
     if size == "m3":
         return f"m3-{what}"
     return f"{'iso4032' if what == 'nut' else 'iso7089'}-{size}"
+
+
+def plan_facts(cad: CadFacts, plan: Path) -> CadFacts:
+    """``cad`` with the printed halves weighed and timed by PrusaSlicer, from a print
+    plan (``hormodular cad print``'s print.json, or the folder holding it).
+
+    The lower half is the plan's ``lower``; the upper the heaviest ``upper-*`` in it.
+
+    Raises:
+        BomError: unreadable file, another servo, or no lower/upper part in it.
+    """
+    path = plan / "print.json" if plan.is_dir() else plan
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as error:
+        raise BomError(f"cannot read the print plan: {error}", source=str(path)) from None
+    if not isinstance(data, Mapping):
+        raise BomError("a print plan is a JSON object", source=str(path))
+    if data.get("servo") != cad.servo:
+        raise BomError(
+            f"the print plan is for servo {data.get('servo')!r}, not {cad.servo!r}",
+            source=str(path),
+            field="servo",
+        )
+    slicer = data.get("slicer") if isinstance(data.get("slicer"), Mapping) else {}
+    label = f"{slicer.get('name', 'slicer')} {slicer.get('version', '')} print plan {path}"
+    return plan_parts_facts(cad, data.get("parts"), source=label.replace("  ", " "))
+
+
+def plan_parts_facts(cad: CadFacts, parts: Any, *, source: str) -> CadFacts:
+    """``cad`` with lower/upper replaced by the ``parts`` records of a print plan."""
+    if not isinstance(parts, list):
+        raise BomError("the print plan has no parts list", source=source, field="parts")
+    halves: dict[str, PrintedPart] = {}
+    for i, part in enumerate(parts):
+        try:
+            name = str(part["name"])
+            halves[name] = PrintedPart(
+                name=name,
+                mass_g=decimal_from_float(part["filament_g"]),
+                print_time_s=decimal_from_float(part["print_time_s"]),
+            )
+        except (KeyError, TypeError, ValueError):
+            raise BomError(
+                "part needs name, filament_g and print_time_s", source=source, field=f"parts[{i}]"
+            ) from None
+    uppers = [p for n, p in halves.items() if n.startswith("upper")]
+    if "lower" not in halves or not uppers:
+        raise BomError("the print plan needs a lower and an upper part", source=source)
+    return replace(
+        cad,
+        lower=halves["lower"],
+        upper=max(uppers, key=lambda p: (p.mass_g, p.name)),
+        source=source,
+        density_g_cm3=None,
+        solid_fraction=None,
+        mass_source="slicer",
+    )
+
+
+def sliced_facts(cad: CadFacts, servo_source: str | None = None) -> CadFacts:
+    """``cad`` weighed by slicing the lower and default upper half with PrusaSlicer now;
+    ``cad`` unchanged (CAD estimate) when PrusaSlicer is not installed.
+
+    ``servo_source`` is the servo's name or file (default: ``cad.servo``, a built-in name).
+    """
+    slicer_error = _api("hormodular.cad", "SlicerError")
+    servo = _api("hormodular.cad", "load_servo")(servo_source or cad.servo)
+    pcb = _api("hormodular.cad", "load_pcb")(servo.default_pcb)
+    try:
+        parts = _api("hormodular.cad.printplan", "slice_module_parts")(servo, pcb)
+    except slicer_error as error:
+        if "not found" not in error.message:
+            raise
+        log.warning("printed-part masses from the CAD estimate: %s", error.message)
+        return cad
+    return plan_parts_facts(cad, parts["parts"], source=parts["source"])
 
 
 def _screw_count(data: Mapping[str, Any], servo: str, source: str) -> int:
@@ -292,6 +382,29 @@ def pcb_board_parts(rows: list[Any], catalog: Catalog) -> tuple[Part, ...]:
         part = item_part(item, strips, catalog=catalog, pricing="catalog")
         parts.append(replace(part, basis=f"{part.basis}; {pins} header pins cut from strips"))
     return tuple(parts)
+
+
+#: The board of pcb/project (the SkyMegaSMD-style control board) is this CAD outline.
+CONTROL_BOARD_OUTLINE = "skymega"
+
+
+def board_placement(servo: str) -> str:
+    """Which board a robot of ``servo`` modules carries and where it sits, in words."""
+    servo_spec = _api("hormodular.cad", "load_servo")(servo)
+    outline = _api("hormodular.cad", "load_pcb")(servo_spec.default_pcb)
+    main = _api("hormodular.cad", "load_pcb")(CONTROL_BOARD_OUTLINE)
+    board = (
+        f"the control board priced here is the SkyMegaSMD-style board of pcb/project "
+        f"({main.side_mm:g} x {main.side_mm:g} mm)"
+    )
+    if outline.name == main.name:
+        return f"{board}; it screws onto the base of a {servo_spec.name} module"
+    return (
+        f"{board}; {servo_spec.name} modules are built around the {outline.side_mm:g} mm "
+        f"{outline.name} outline, which has no PCB of its own and is too small for the "
+        "control board: the boards ride outside the modules (on top of a module or on a "
+        "tether), wired to the servos"
+    )
 
 
 def _api(module: str, name: str) -> Any:

@@ -1,4 +1,4 @@
-"""``hormodular cad build|servos|render|bench``: printable module parts on the command line."""
+"""``hormodular cad build|servos|render|bench|print``: printable parts on the command line."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ import logging
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
+
+from hormodular import argtypes
 
 if TYPE_CHECKING:
     from hormodular.cad.pcb import Pcb
@@ -36,15 +38,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_hardware_options(render)
     render.add_argument("--out", type=Path, required=True, help="output folder")
     render.add_argument("--prefix", default="cad-", help="file name prefix (default cad-)")
-    render.add_argument("--size", type=int, default=360, help="image size in pixels")
+    render.add_argument("--size", type=argtypes.pixels, default=360, help="image size in pixels")
     render.add_argument("--json", action="store_true", help="list the files as JSON")
     render.set_defaults(func=run_render)
 
     bench = commands.add_parser("bench", help="time building both halves of one module")
     _add_hardware_options(bench)
-    bench.add_argument("--repeats", type=int, default=3, help="timed builds (best is reported)")
+    bench.add_argument(
+        "--repeats",
+        type=argtypes.integer(minimum=1, maximum=1000),
+        default=3,
+        help="timed builds (best is reported)",
+    )
     bench.add_argument("--json", action="store_true", help="JSON on stdout")
     bench.set_defaults(func=run_bench)
+
+    plan = commands.add_parser(
+        "print", help="lay a robot's parts on build plates and slice them with PrusaSlicer"
+    )
+    plan.add_argument("robot", help="bundled robot name or robot file")
+    _add_hardware_options(plan)
+    plan.add_argument(
+        "--profile", type=Path, default=None, help="PrusaSlicer .ini profile (default: bundled)"
+    )
+    plan.add_argument("--out", type=Path, required=True, help="output folder")
+    plan.add_argument("--json", action="store_true", help="print print.json on stdout")
+    plan.set_defaults(func=run_print)
 
 
 def _add_hardware_options(parser: argparse.ArgumentParser) -> None:
@@ -162,3 +181,49 @@ def run_bench(args: argparse.Namespace) -> int:
             f"(best of {result['repeats']})"
         )
     return 0
+
+
+def run_print(args: argparse.Namespace) -> int:
+    """Write a robot's print plan: plates as 3MF, their G-code and pictures, print.json."""
+    from hormodular.cad.printplan import print_plan
+    from hormodular.progress import progress
+
+    servo, pcb = hardware_from_args(args)
+    with progress(total=None, description="cad print") as bar:
+        document = print_plan(
+            args.robot,
+            servo,
+            pcb,
+            args.out,
+            profile_path=args.profile,
+            on_step=lambda record: bar.update(**record),
+        )
+    if args.json:
+        print(json.dumps(document))
+        return 0
+    for plate in document["plates"]:
+        print(
+            f"{args.out / plate['gcode']}: {len(plate['parts'])} parts, "
+            f"{plate['filament_g']:.1f} g, {plate['filament_m']:.2f} m, "
+            f"{_hours(plate['print_time_s'])}{', supports' if plate['supports'] else ''}"
+        )
+    for part in document["parts"]:
+        note = f" (supports: {part['supports']['reason']})" if part["supports"] else ""
+        print(
+            f"{part['name']} x {part['count']}: {part['filament_g']:.1f} g, "
+            f"{_hours(part['print_time_s'])} each (CAD estimate {part['cad_mass_g']:.1f} g){note}"
+        )
+    total = document["total"]
+    print(
+        f"{document['robot']} with {document['servo']}: {total['plates']} "
+        f"plate{'s' if total['plates'] != 1 else ''}, "
+        f"{total['filament_g']:.1f} g, {total['filament_m']:.1f} m, "
+        f"{_hours(total['print_time_s'])} ({document['slicer']['name']} "
+        f"{document['slicer']['version']})"
+    )
+    return 0
+
+
+def _hours(seconds: float) -> str:
+    minutes = round(seconds / 60)
+    return f"{minutes // 60} h {minutes % 60:02d} min"

@@ -25,6 +25,7 @@ from fastapi.responses import FileResponse, PlainTextResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.concurrency import run_in_threadpool
 
@@ -36,6 +37,8 @@ from hormodular.evolve.scheduler import (
     materialise_robot,
 )
 from hormodular.evolve.store import FINAL_STATUSES, RunRecord, RunStore, SqlRunStore
+from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
+from hormodular.sim.viewer import viewer_meshes
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -146,16 +149,31 @@ class GenerationOut(BaseModel):
 
 
 class BestOut(BaseModel):
-    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``."""
+    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``.
+
+    A row's module ID is an integer (as in the gait table), the parameters are numbers.
+    """
 
     speed_cm_s: float
     generation: int
     frequency_hz: float
     configuration_id: int | None
-    rows: list[list[float]]
+    rows: list[tuple[int, float, float, float]]
     gait_table: str
     frequency_table: str
     trajectory: list[list[float]] | None
+    has_replay: bool = Field(False, description="GET .../replay has its 3-D replay")
+
+
+class ReplayOut(BaseModel):
+    """The best gait's 3-D replay: the viewer's robot model and the recorded episode.
+
+    ``model`` is ``hormodular.sim.viewer.viewer_model`` (bodies, kinematic tree, base64 STL
+    meshes); ``recording`` the ``sim run --record`` document (docs/viewer.md).
+    """
+
+    model: dict[str, Any]
+    recording: dict[str, Any]
 
 
 class Health(BaseModel):
@@ -225,14 +243,20 @@ def create_app(
             await run_in_threadpool(executor.close)
             store.close()
 
-    app = FastAPI(
+    # FastAPI's own /docs and /redoc load Swagger UI and ReDoc from a CDN (blank offline);
+    # fastapi-offline serves the same pages with the assets it ships, under /docs-assets.
+    app = FastAPIOffline(
         title="hormodular evolve service",
         summary="Persistent, resumable gait-evolution runs",
         version="1",
         lifespan=lifespan,
         max_body_size=settings.max_upload_bytes + 64 * 1024,
+        static_url="/docs-assets",
     )
     app.include_router(_api_router())
+    # Before /static, which would otherwise take /static/viewer/... too.
+    # The 3-D viewer's scripts (three.js bundle, viewer) are those of ``sim view`` pages.
+    app.mount("/static/viewer", StaticFiles(directory=VIEWER_STATIC_DIR), name="viewer")
     app.mount("/static", StaticFiles(directory=STATIC_DIR), name="static")
     generate_openapi = app.openapi
 
@@ -541,7 +565,18 @@ def _api_router() -> APIRouter:
     @router.get("/runs/{run_id}/best", response_model=BestOut, responses=responses)
     def best(run: Run, service: Context) -> BestOut:
         """The best gait so far, its parameters and its trajectory."""
-        return BestOut.model_validate(_best(run, service), from_attributes=False)
+        payload = _best(run, service)
+        has_replay = payload.get("replay") is not None
+        return BestOut.model_validate({**payload, "has_replay": has_replay}, from_attributes=False)
+
+    @router.get("/runs/{run_id}/replay", response_model=ReplayOut, responses=responses)
+    def replay(run: Run, service: Context) -> ReplayOut:
+        """The best gait replayed in 3-D: recorded when the best gait changed."""
+        stored = _best(run, service).get("replay")
+        if stored is None:
+            raise HTTPException(404, f"run {run.id!r} has no 3-D replay of its best gait yet")
+        model = {**stored["tree"], **viewer_meshes(stored["tree"]["servo"])}
+        return ReplayOut(model=model, recording=stored["recording"])
 
     @router.get("/runs/{run_id}/gait-table", response_class=PlainTextResponse, responses=responses)
     def gait_table(run: Run, service: Context) -> PlainTextResponse:

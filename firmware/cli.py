@@ -7,7 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-from hormodular.controller.cli import add_protocol_options
+from hormodular import argtypes
+from hormodular.controller.cli import add_protocol_options, check_role_tables
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,12 +34,30 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     emulate.add_argument(
         "--eeprom", type=Path, help="keep the master's EEPROM in this file across runs"
     )
+    emulate.add_argument(
+        "--stats", type=Path, help="instrumented run: handler lengths, stack... (JSON at exit)"
+    )
+    faults = emulate.add_argument_group("faults of the emulated hardware")
+    faults.add_argument(
+        "--i2c-stretch-us", type=int, default=0, help="the I2C device stretches each byte"
+    )
+    faults.add_argument(
+        "--i2c-hang-after", type=int, help="the I2C device holds SCL from its N-th transfer on"
+    )
+    faults.add_argument(
+        "--framing-error-every", type=int, default=0, help="every N-th byte has no stop bit"
+    )
     emulate.add_argument("--json", action="store_true", help='print {"port", "pulses"} as JSON')
     emulate.set_defaults(func=run_emulate)
     plot = commands.add_parser("plot", help="plot pulse widths from an emulator pulse file")
     plot.add_argument("pulses", type=Path, help="the JSON-lines file of 'firmware emulate'")
     plot.add_argument("--out", type=Path, required=True, help="picture file (.png)")
-    plot.add_argument("--seconds", type=float, default=3.0, help="time span shown (last S s)")
+    plot.add_argument(
+        "--seconds",
+        type=argtypes.number(positive=True),
+        default=3.0,
+        help="time span shown (last S s)",
+    )
     plot.set_defaults(func=run_plot)
     firmware.set_defaults(func=lambda args: _usage(firmware))
 
@@ -56,8 +75,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_protocol_options(run)
     run.add_argument("--frequency", type=float, help="oscillator Hz (default: bundled table)")
-    run.add_argument("--time", type=float, default=10.0, help="seconds to run (default 10)")
-    run.add_argument("--step", type=float, default=0.02, help="joint update period, s")
+    run.add_argument(
+        "--time",
+        type=argtypes.number(positive=True),
+        default=10.0,
+        help="seconds to run (default 10)",
+    )
+    run.add_argument(
+        "--step",
+        type=argtypes.number(positive=True, maximum=1),
+        default=0.02,
+        help="joint update period, s",
+    )
+    run.add_argument(
+        "--link-timeout",
+        type=argtypes.number(minimum=0, maximum=65.535),
+        metavar="S",
+        help="the board centres every joint when the host is silent for S s (e.g. it crashed)",
+    )
     run.add_argument("--json", action="store_true", help="print a JSON summary")
     run.set_defaults(func=run_robot)
     upload = robot_commands.add_parser(
@@ -139,6 +174,10 @@ def run_emulate(args: argparse.Namespace) -> int:
         text=not args.json,
         eeprom=args.eeprom,
         harness=build_harness(),
+        stats=args.stats,
+        i2c_stretch_us=args.i2c_stretch_us,
+        i2c_hang_after=args.i2c_hang_after,
+        framing_error_every=args.framing_error_every,
     )
     sys.stdout.flush()
     os.execv(command[0], command)
@@ -163,7 +202,7 @@ def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> 
     return table.lookup(discovery.configuration_id)
 
 
-def _hormone_tables(args: argparse.Namespace) -> tuple[str, object, object]:
+def _hormone_tables(args: argparse.Namespace, robot: object) -> tuple[str, object, object]:
     """``(protocol, gait tables, frequency table)`` of ``robot run --controller hormone``.
 
     General (default): the bundled role tables and the ``--role-table`` files; thesis:
@@ -171,6 +210,7 @@ def _hormone_tables(args: argparse.Namespace) -> tuple[str, object, object]:
 
     Raises:
         FirmwareError: ``--role-table`` with ``--protocol thesis``.
+        ControllerError: ``--role-table`` files none of which is for ``robot``.
     """
     from hormodular.controller import (
         DEFAULT_PROTOCOL,
@@ -186,7 +226,9 @@ def _hormone_tables(args: argparse.Namespace) -> tuple[str, object, object]:
         if args.role_table:
             raise FirmwareError("role tables need --protocol general", field="--role-table")
         return protocol, bundled_gait_tables(), bundled_frequency_table()
-    tables = {**bundled_role_library(), **load_role_tables(args.role_table)}
+    given = load_role_tables(args.role_table)
+    check_role_tables(robot, given, args.role_table)
+    tables = {**bundled_role_library(), **given}
     return protocol, tables, FrequencyTable({})
 
 
@@ -217,10 +259,12 @@ def run_robot(args: argparse.Namespace) -> int:
         oscillators = oscillators_for(robot, table, frequency)
         summary.update(mode="open-loop", frequency_hz=frequency)
     else:
-        protocol, tables, frequencies = _hormone_tables(args)
+        protocol, tables, frequencies = _hormone_tables(args, robot)
         summary.update(mode="hormone", protocol=protocol)
     interface = SerialRobot(robot.joint_count, args.port)
     with interface:
+        if args.link_timeout is not None:
+            interface.set_link_timeout(args.link_timeout, "centre")
         if oscillators is not None:
             run_open_loop(interface, oscillators, args.time, t_step=args.step)
         else:
@@ -243,6 +287,13 @@ def run_robot(args: argparse.Namespace) -> int:
             frames_sent=interface.frames_sent,
             updates_dropped=interface.updates_dropped,
             board=interface.status(),
+        )
+    failed = summary["board"].get("relay_failed", 0)  # type: ignore[union-attr]
+    if failed:
+        print(
+            f"warning: {failed} relay(s) to the slave board failed (joints 8.. did not all "
+            "move): is the slave connected and powered?",
+            file=sys.stderr,
         )
     if args.json:
         print(json.dumps(summary))

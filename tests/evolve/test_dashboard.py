@@ -13,9 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from selenium import webdriver
 from selenium.common.exceptions import StaleElementReferenceException
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
 from selenium.webdriver.remote.webdriver import WebDriver
 from selenium.webdriver.support.ui import WebDriverWait
@@ -24,41 +22,15 @@ from .test_service_runs import ServiceProcess
 
 pytestmark = pytest.mark.slow
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMEDRIVER = Path("/usr/bin/chromedriver")
 TOKEN = "dashboard-test-token"
 
 
 @pytest.fixture
-def browser(tmp_path: Path) -> Iterator[tuple[WebDriver, Path]]:
-    """Headless Chromium with a fresh profile and a download folder."""
-    if not (CHROMIUM.exists() and CHROMEDRIVER.exists()):
-        pytest.fail("Debian's chromium and chromium-driver are needed")
+def browser(webgl_browser, tmp_path: Path) -> Iterator[tuple[WebDriver, Path]]:
+    """Headless Chromium (the shared factory) with a download folder."""
     downloads = tmp_path / "downloads"
     downloads.mkdir()
-    options = webdriver.ChromeOptions()
-    options.binary_location = str(CHROMIUM)
-    for flag in (
-        "--headless",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--no-first-run",
-        f"--user-data-dir={tmp_path / 'profile'}",
-        "--window-size=1280,1040",
-    ):
-        options.add_argument(flag)
-    options.add_experimental_option(
-        "prefs",
-        {"download.default_directory": str(downloads), "download.prompt_for_download": False},
-    )
-    driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=options)
-    try:
-        yield driver, downloads
-    finally:
-        driver.quit()
+    yield webgl_browser(1280, 1040, downloads=downloads), downloads
 
 
 def points(driver: WebDriver, selector: str) -> int:
@@ -155,5 +127,25 @@ def test_dashboard_run_lifecycle(browser: tuple[WebDriver, Path], tmp_path: Path
         wait.until(lambda d: d.find_element(By.ID, "run-status").text == "cancelled")
         status = service.client.get(f"/api/runs/{long_id}", headers=headers).json()["status"]
         assert status == "cancelled"
+    finally:
+        service.stop()
+
+
+def test_api_docs_render_offline(browser: tuple[WebDriver, Path], tmp_path: Path) -> None:
+    driver, _ = browser
+    service = ServiceProcess(
+        f"sqlite:///{tmp_path / 'runs.db'}", tmp_path / "service.log", "--max-runs", "0"
+    )
+    try:
+        driver.get(service.url + "/docs")
+        wait = WebDriverWait(driver, 60, poll_frequency=0.2)
+        # Swagger UI drew the operations of the OpenAPI schema: its script and styles loaded.
+        operations = wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, ".opblock-summary-path"))
+        paths = {element.get_attribute("data-path") for element in operations}
+        assert {"/api/runs", "/api/health"} <= paths
+        styled = driver.execute_script(
+            "return getComputedStyle(document.querySelector('.opblock')).borderStyle"
+        )
+        assert styled == "solid"  # swagger-ui.css applied
     finally:
         service.stop()
