@@ -234,8 +234,10 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
         + top_height
     )
     c2 = width / 2
-    # Up to 0.5 mm of the stack may be trimmed by the base outline (SG90 + mini: 0.03).
-    if width > side + 0.5:
+    # Up to 0.5 mm of the stack may be trimmed by the base outline (SG90 + mini: 0.03);
+    # compared to the micrometre, as _side_for rounds, so float noise (53.6 mm computed
+    # as 53.60000000000001) neither refuses the side it suggests nor moves it.
+    if round(width - side, 6) > 0.5:
         raise CadError(
             f"board too small for the servo: the plates along the hinge axis need "
             f"{width:.1f} mm, a {pcb.side_mm:g} mm board makes a {side:.1f} mm cross-section "
