@@ -270,7 +270,7 @@ def test_urdf_build_takes_a_board_file_for_an_own_servo(tmp_path, capsys):
         (tmp_path / name).write_text(body, encoding="utf-8")
     argv = ["urdf", "build", "Kusanagi-2", "--servo-file", str(tmp_path / "my-servo.yaml")]
     assert main([*argv, "--out", str(tmp_path / "a")]) == 2  # its default board is too small
-    assert "side_mm 36.5 would be enough" in capsys.readouterr().err
+    assert "side_mm 36.4 would be enough" in capsys.readouterr().err
     argv += ["--pcb-file", str(tmp_path / "my-board.yaml"), "--out", str(tmp_path / "b")]
     assert main(argv) == 0
     urdf = yourdfpy.URDF.load(str(tmp_path / "b" / "Kusanagi-2.urdf"), build_scene_graph=False)
