@@ -16,6 +16,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from hormodular.evolve.fitness import ENGINES
+
 THESIS_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 
 
@@ -32,7 +34,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--generations", type=int, default=16)
     parser.add_argument("--time", type=float, default=30.0, dest="time_s")
     parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    parser.add_argument("--engine", choices=ENGINES, default="bullet")
     parser.add_argument("--workers", type=int, default=None)
     parser.add_argument("--out", type=Path, default=Path("build/bench/evolve.json"))
     args = parser.parse_args(argv)

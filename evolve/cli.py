@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from hormodular.evolve.errors import EvolveError
+from hormodular.evolve.fitness import ENGINES
 from hormodular.modules import module_exists
 
 
@@ -84,7 +85,7 @@ def _add_budget(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--time", type=float, default=30.0, dest="time_s", help="seconds per evaluation (30)"
     )
-    parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    parser.add_argument("--engine", choices=ENGINES, default="bullet")
 
 
 def _add_execution(parser: argparse.ArgumentParser) -> None:

@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 log = logging.getLogger("hormodular.evolve")
 
 #: Simulator engines an evolution may use.
-ENGINES: tuple[str, ...] = ("bullet", "planar")
+ENGINES: tuple[str, ...] = ("bullet", "planar", "mujoco")
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ def simulate_individual(
         gait_table: parameters keyed by final module ID.
         frequency_hz: oscillator frequency of the configuration.
         time_s: simulated evaluation time.
-        engine: ``"bullet"`` or ``"planar"``.
+        engine: ``"bullet"``, ``"planar"`` or ``"mujoco"``.
     """
     from hormodular.sim import evaluate_gait
 

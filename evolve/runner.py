@@ -52,7 +52,7 @@ class RunSpec:
         generations: generations including the random initial one (≥ 1).
         time_s: simulated seconds per evaluation (> 0).
         seed: seed of the optimiser's random generator (≥ 0).
-        engine: simulator engine, ``"bullet"`` or ``"planar"``.
+        engine: simulator engine, ``"bullet"``, ``"planar"`` or ``"mujoco"``.
         bounds: parameter limits; ``None`` = thesis Table 7.1 for this robot.
         de_f, de_cr: DE differential weight and crossover rate (thesis: 1, 0.9).
         cmaes_sigma0: CMA-ES initial step size in gene units.

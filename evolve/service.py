@@ -94,7 +94,7 @@ class RunRequest(BaseModel):
     generations: int = Field(16, ge=1)
     time_s: float = Field(30.0, gt=0)
     seed: int = Field(1, ge=0, lt=2**32)
-    engine: Literal["bullet", "planar"] = "bullet"
+    engine: Literal["bullet", "planar", "mujoco"] = "bullet"
     bounds: BoundsIn | None = None
 
 

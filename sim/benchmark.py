@@ -71,20 +71,81 @@ def bench_bullet(
     fidelity: bool = True,
 ) -> dict[str, object]:
     """Bare / oscillators / controller wall times and the fidelity check (``sim bench``)."""
-    from hormodular.controller import FrequencyTable, ModularRobot, discover, run_open_loop
-    from hormodular.sim.bullet import SimulatedRobot
+    return bench_engine(robot, engine="bullet", time_s=time_s, servo=servo, fidelity=fidelity)
 
+
+def bench_engine(
+    robot: object,
+    *,
+    engine: str = "bullet",
+    time_s: float = 30.0,
+    servo: object = "futaba3003s",
+    fidelity: bool = True,
+) -> dict[str, object]:
+    """``sim bench`` of a 3-D engine (``"bullet"`` or ``"mujoco"``), one schema for both.
+
+    Bare stepping, a replay of precomputed targets, open-loop oscillators and the hormone
+    controller, each timed in this process, and the engine's own fidelity check. PyBullet
+    adds a box chain of as many bodies (``box_chain_floor``); MuJoCo adds a profile of
+    one step (``timers``) and PyBullet's oscillator run of the same gait, measured in
+    the same process one after the other (``bullet``, ``speedup_oscillators_cpu``).
+    """
     settings = SimSettings()
-    sim = SimulatedRobot(robot, servo=servo, settings=settings)
+    result = _bench_one(robot, engine, settings, time_s=time_s, servo=servo)
+    sim = result.pop("_sim")
+    if fidelity:
+        result["fidelity"] = fidelity_check(robot, servo=servo, engine=engine)
+    else:
+        result["fidelity"] = []
+    floor_s = min(time_s, 10.0)
+    if engine == "bullet":
+        # The same number of bodies as plain boxes: PyBullet's cost at these settings
+        # whatever the geometry, and at 1/240 s with 10 iterations (the issue's probe).
+        result["box_chain_floor"] = {
+            "default": box_chain_floor(len(sim._masses), settings, time_s=floor_s),
+            "240hz_10_iterations": box_chain_floor(
+                len(sim._masses),
+                replace(settings, time_step_s=1.0 / 240.0, solver_iterations=10),
+                time_s=floor_s,
+            ),
+        }
+    else:
+        result["timers"] = mujoco_timers(robot, servo=servo, time_s=min(time_s, 5.0))
+        bullet = _bench_one(robot, "bullet", settings, time_s=time_s, servo=servo, only=True)
+        bullet.pop("_sim")
+        result["bullet"] = bullet["oscillators"]
+        result["speedup_oscillators_cpu"] = round(
+            result["oscillators"]["cpu_real_time_factor"]
+            / bullet["oscillators"]["cpu_real_time_factor"],
+            3,
+        )
+    return result
+
+
+def _bench_one(
+    robot: object,
+    engine: str,
+    settings: SimSettings,
+    *,
+    time_s: float,
+    servo: object,
+    only: bool = False,
+) -> dict[str, object]:
+    """The timed runs of one engine (``only``: the oscillators alone)."""
+    from hormodular.controller import FrequencyTable, ModularRobot, discover, run_open_loop
+    from hormodular.sim.episode import simulated_robot
+
+    sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
     gait_name, gait, frequency_hz = default_gait(robot)
     oscillators = bench_oscillators(robot)
-    steps = round(time_s / settings.time_step_s)
+    dt = sim.time_step_s
+    steps = round(time_s / dt)
 
     def bare() -> None:
         sim._step(steps)  # constant (zero) motor targets, no Python per step
 
     control_step = 0.02
-    per_control = round(control_step / settings.time_step_s)
+    per_control = round(control_step / dt)
     targets = [
         [math.radians(o.value(k * control_step)) for o in oscillators]
         for k in range(round(time_s / control_step))
@@ -99,6 +160,15 @@ def bench_bullet(
     def open_loop() -> None:
         run_open_loop(sim, oscillators, time_s)
 
+    oscillator_s = _timed(open_loop, sim.reset)
+    oscillator_speed = 100 * sim.travelled_distance() / sim.time()
+    result: dict[str, object] = {
+        "oscillators": {**_entry(oscillator_s, time_s), "speed_cm_s": round(oscillator_speed, 3)},
+        "_sim": sim,
+    }
+    if only:
+        sim.close()
+        return result
     configuration = discover(robot).configuration_id
     frequencies = FrequencyTable({configuration if configuration is not None else 0: frequency_hz})
 
@@ -107,38 +177,76 @@ def bench_bullet(
 
     bare_s = _timed(bare, sim.reset)
     replay_s = _timed(replay, sim.reset)
-    oscillator_s = _timed(open_loop, sim.reset)
-    oscillator_speed = 100 * sim.travelled_distance() / sim.time()
     controller_s = _timed(controller, sim.reset)
     controller_speed = 100 * sim.travelled_distance() / sim.time()
     sim.close()
-    floor_s = min(time_s, 10.0)
-    result: dict[str, object] = {
+    iterations = settings.mujoco_iterations if engine == "mujoco" else settings.solver_iterations
+    return {
         "robot": robot.name,  # type: ignore[attr-defined]
+        "engine": engine,
         "sim_time_s": time_s,
         "gait": gait_name,
-        "time_step_s": settings.time_step_s,
-        "solver_iterations": settings.solver_iterations,
+        "time_step_s": dt,
+        "solver_iterations": iterations,
         "merged_links": sim.merged,
         "bare": _entry(bare_s, time_s),
         "replay": _entry(replay_s, time_s),
-        "oscillators": {**_entry(oscillator_s, time_s), "speed_cm_s": round(oscillator_speed, 3)},
+        "oscillators": result["oscillators"],
         "controller": {**_entry(controller_s, time_s), "speed_cm_s": round(controller_speed, 3)},
         "controller_overhead": round(controller_s[0] / bare_s[0], 3),
         "controller_overhead_cpu": round(controller_s[1] / bare_s[1], 3),
         "controller_over_replay_cpu": round(controller_s[1] / replay_s[1], 3),
-        "fidelity": fidelity_check(robot, servo=servo) if fidelity else [],
-        # The same number of bodies as plain boxes: PyBullet's cost at these settings
-        # whatever the geometry, and at 1/240 s with 10 iterations (the issue's probe).
-        "box_chain_floor": {
-            "default": box_chain_floor(len(sim._masses), settings, time_s=floor_s),
-            "240hz_10_iterations": box_chain_floor(
-                len(sim._masses),
-                replace(settings, time_step_s=1.0 / 240.0, solver_iterations=10),
-                time_s=floor_s,
-            ),
-        },
+        "_sim": sim,
     }
+
+
+def mujoco_timers(
+    robot: object, *, servo: object = "futaba3003s", time_s: float = 5.0
+) -> dict[str, float]:
+    """Microseconds per step in each stage of MuJoCo's pipeline, replaying the gait.
+
+    MuJoCo's own timers (``mjData.timer``) with ``time.perf_counter`` as the clock; the
+    callback adds its own overhead (about 0.1 µs a call), so the shares, not the
+    totals, are the figures to read.
+    """
+    import mujoco
+
+    from hormodular.sim.mujoco_engine import MujocoRobot
+
+    sim = MujocoRobot(robot, servo=servo)
+    oscillators = bench_oscillators(robot)
+    per_control = round(0.02 / sim.time_step_s)
+    rows = [
+        [math.radians(o.value(k * 0.02)) for o in oscillators] for k in range(round(time_s / 0.02))
+    ]
+    previous = mujoco.get_mjcb_time()
+    mujoco.set_mjcb_time(lambda: time.perf_counter() * 1e6)  # MuJoCo's timers read µs
+    try:
+        sim.reset()
+        for field in sim.data.timer:
+            field.duration, field.number = 0.0, 0
+        for row in rows:
+            sim._apply_targets(row)
+            sim._step(per_control)
+    finally:
+        mujoco.set_mjcb_time(previous)
+    steps = max(1, int(sim.data.timer[mujoco.mjtTimer.mjTIMER_STEP].number))
+    names = {
+        "step": mujoco.mjtTimer.mjTIMER_STEP,
+        "forward": mujoco.mjtTimer.mjTIMER_FORWARD,
+        "position": mujoco.mjtTimer.mjTIMER_POSITION,
+        "collision": mujoco.mjtTimer.mjTIMER_POS_COLLISION,
+        "make_constraint": mujoco.mjtTimer.mjTIMER_POS_MAKE,
+        "velocity": mujoco.mjtTimer.mjTIMER_VELOCITY,
+        "actuation": mujoco.mjtTimer.mjTIMER_ACTUATION,
+        "constraint_solver": mujoco.mjtTimer.mjTIMER_CONSTRAINT,
+    }
+    result = {
+        f"{name}_us": round(float(sim.data.timer[index].duration) / steps, 2)
+        for name, index in names.items()
+    }
+    result["contacts_per_step"] = round(float(sim.data.ncon), 1)
+    sim.close()
     return result
 
 
@@ -213,11 +321,16 @@ def box_chain_floor(
 
 
 def fidelity_check(
-    robot: object, *, servo: object = "futaba3003s", time_s: float = FIDELITY_TIME_S
+    robot: object,
+    *,
+    servo: object = "futaba3003s",
+    time_s: float = FIDELITY_TIME_S,
+    engine: str = "bullet",
 ) -> list[dict[str, object]]:
     """Speeds of the reference gaits under the fast defaults and the accurate setting.
 
-    Each speed is the mean over the drop jitters of :data:`FIDELITY_SEEDS`.
+    Each speed is the mean over the drop jitters of :data:`FIDELITY_SEEDS`; both
+    settings run on ``engine`` (``"bullet"`` or ``"mujoco"``).
     """
     from hormodular.sim.episode import evaluate_oscillators
     from hormodular.sim.gaits import wave_oscillators
@@ -228,6 +341,7 @@ def fidelity_check(
                 robot,
                 oscillators,
                 time_s=time_s,
+                engine=engine,
                 servo=servo,
                 settings=replace(settings, seed=seed),
             ).speed_cm_s

@@ -41,20 +41,24 @@ _LIBC = ctypes.CDLL(None)
 
 
 @contextmanager
-def quiet_stdout() -> Iterator[None]:
-    """Silence C-level writes to stdout (keeps ``--json`` output clean)."""
+def quiet_stdout(*, stderr: bool = False) -> Iterator[None]:
+    """Silence C-level writes to stdout (keeps ``--json`` output clean), and stderr too."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    fds = (1, 2) if stderr else (1,)
+    saved = [os.dup(fd) for fd in fds]
     try:
         with open(os.devnull, "wb") as null:
-            os.dup2(null.fileno(), 1)
+            for fd in fds:
+                os.dup2(null.fileno(), fd)
             try:
                 yield
             finally:
                 _LIBC.fflush(None)  # C stdio buffers flush into /dev/null, not later
     finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+        for fd, copy in zip(fds, saved, strict=True):
+            os.dup2(copy, fd)
+            os.close(copy)
 
 
 _URDF_DIR: tempfile.TemporaryDirectory[str] | None = None
@@ -76,9 +80,9 @@ def cached_urdf(assembly: Assembly, *, collision: str = "pieces", merged: bool =
 
 
 def import_pybullet():
-    """Import pybullet without its build banner on stdout."""
+    """Import pybullet without its build banner (this build writes it to stderr)."""
     if "pybullet" not in sys.modules:
-        with quiet_stdout():
+        with quiet_stdout(stderr=True):
             import pybullet  # noqa: F401
     return sys.modules["pybullet"]
 

@@ -8,6 +8,8 @@ import logging
 import math
 from pathlib import Path
 
+from hormodular.sim.episode import ENGINES as ENGINE_NAMES
+
 log = logging.getLogger("hormodular.sim")
 
 
@@ -45,7 +47,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     bench = sim_sub.add_parser("bench", help="wall time and real-time factor of an episode")
     bench.add_argument("robot", help="bundled robot name or robot file")
-    bench.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    bench.add_argument("--engine", choices=ENGINE_NAMES, default="bullet")
     bench.add_argument("--time", type=float, default=30.0, help="simulated seconds (30)")
     bench.add_argument("--no-fidelity", action="store_true", help="skip the fidelity check")
     _add_servo_options(bench)
@@ -83,7 +85,7 @@ def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float
     parser.add_argument(
         "--seed", type=int, default=None, help="jitter the drop pose with this seed"
     )
-    parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    parser.add_argument("--engine", choices=ENGINE_NAMES, default="bullet")
     parser.add_argument("--friction", type=float, default=None, help="ground friction coefficient")
     _add_servo_options(parser)
 
@@ -260,14 +262,20 @@ def _sim_render(args: argparse.Namespace) -> int:
 
 def _sim_bench(args: argparse.Namespace) -> int:
     from hormodular.robots import load_robot
-    from hormodular.sim.benchmark import bench_bullet, bench_planar
+    from hormodular.sim.benchmark import bench_engine, bench_planar
 
     robot = load_robot(args.robot)
     servo = _servo(args)
     if args.engine == "planar":
         result = bench_planar(robot, time_s=args.time, servo=servo)
     else:
-        result = bench_bullet(robot, time_s=args.time, servo=servo, fidelity=not args.no_fidelity)
+        result = bench_engine(
+            robot,
+            engine=args.engine,
+            time_s=args.time,
+            servo=servo,
+            fidelity=not args.no_fidelity,
+        )
     if args.json:
         print(json.dumps(_json_safe(result)))
     else:

@@ -22,7 +22,7 @@ from hormodular.sim.settings import SimSettings
 
 log = logging.getLogger("hormodular.sim")
 
-ENGINES = ("bullet", "planar")
+ENGINES = ("bullet", "planar", "mujoco")
 CONTROLLERS = ("open-loop", "hormone")
 #: Faster than this (m/s) a modular robot is not walking: the physics exploded.
 _MAX_PLAUSIBLE_SPEED_M_S = 5.0
@@ -69,7 +69,7 @@ def simulated_robot(
     settings: SimSettings | None = None,
     with_visuals: bool = False,
 ):
-    """A new simulated robot on ``engine`` (``"bullet"`` or ``"planar"``)."""
+    """A new simulated robot on ``engine`` (``"bullet"``, ``"planar"`` or ``"mujoco"``)."""
     if engine == "bullet":
         from hormodular.sim.bullet import SimulatedRobot
 
@@ -78,6 +78,10 @@ def simulated_robot(
         from hormodular.sim.planar import PlanarRobot
 
         return PlanarRobot(robot, servo=servo, settings=settings)
+    if engine == "mujoco":
+        from hormodular.sim.mujoco_engine import MujocoRobot
+
+        return MujocoRobot(robot, servo=servo, settings=settings, with_visuals=with_visuals)
     raise SimError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}", field="engine")
 
 
@@ -116,7 +120,8 @@ def evaluate_gait(
         frequency_hz: oscillation frequency (for the hormone controller: of the
             configuration it discovers).
         time_s: simulated time (the thesis evaluates 30 s).
-        engine: ``"bullet"`` (3-D) or ``"planar"`` (pitch-pitch chains only).
+        engine: ``"bullet"`` (3-D, PyBullet), ``"mujoco"`` (3-D, MuJoCo) or
+            ``"planar"`` (pitch-pitch chains only).
         servo: built-in servo name or a ``hormodular.cad.Servo``.
         controller: ``"open-loop"`` oscillators from the final IDs, or ``"hormone"``:
             the modules discover the configuration while walking, as in the thesis.

@@ -1,4 +1,4 @@
-"""Physics settings shared by both engines."""
+"""Physics settings shared by the engines."""
 
 from __future__ import annotations
 
@@ -47,6 +47,13 @@ class SimSettings:
             several times the contacts, slower for the same gait speeds). The value
             moved MultiDof-11-2's speeds at 4 ms by a few per cent; the iteration count
             is what decides the fidelity check (docs/performance.md).
+        mujoco_time_step_s: fixed MuJoCo step (s; the implicitfast integrator). 4 ms
+            agrees with 0.5-1 ms (docs/performance.md).
+        mujoco_iterations: MuJoCo constraint-solver (Newton) iterations per step, at most.
+        mujoco_tolerance: MuJoCo's solver stops once the cost improves by less than this.
+        mujoco_cone: MuJoCo's friction cone, ``"pyramidal"`` (as PyBullet's) or
+            ``"elliptic"``.
+        mujoco_noslip_iterations: MuJoCo's extra no-slip iterations (0 = off).
         seed: when set, the drop pose is jittered (±1 mm, ±1° about Z) with
             ``numpy.random.default_rng(seed)``; ``None`` drops the robot exactly.
     """
@@ -65,6 +72,11 @@ class SimSettings:
     merge_fixed_links: bool = True
     collision: str = "pieces"
     contact_breaking_threshold_m: float = 0.002
+    mujoco_time_step_s: float = 0.004
+    mujoco_iterations: int = 10
+    mujoco_tolerance: float = 1e-6
+    mujoco_cone: str = "pyramidal"
+    mujoco_noslip_iterations: int = 0
     seed: int | None = None
 
     def drop_jitter(self) -> tuple[float, float, float]:
@@ -80,7 +92,10 @@ class SimSettings:
 
     @classmethod
     def accurate(cls, **changes: float) -> SimSettings:
-        """High-accuracy reference: 1 kHz, 100 iterations, PyBullet's contact threshold."""
+        """High-accuracy reference: 1 kHz, 100 iterations, PyBullet's contact threshold.
+
+        MuJoCo: 1 kHz, 100 iterations to a 1e-10 tolerance (the same model otherwise).
+        """
         return replace(
             cls(
                 time_step_s=1.0 / 1000.0,
@@ -90,6 +105,9 @@ class SimSettings:
                 merge_fixed_links=False,
                 collision="pieces",
                 contact_breaking_threshold_m=0.02,
+                mujoco_time_step_s=1.0 / 1000.0,
+                mujoco_iterations=100,
+                mujoco_tolerance=1e-10,
             ),
             **changes,
         )
@@ -112,6 +130,11 @@ class SimSettings:
             "servo_deadband_deg": self.servo_deadband_deg >= 0,
             "collision": self.collision in ("hull", "pieces"),
             "contact_breaking_threshold_m": 0 < self.contact_breaking_threshold_m <= 0.1,
+            "mujoco_time_step_s": 0 < self.mujoco_time_step_s <= 0.01,
+            "mujoco_iterations": self.mujoco_iterations >= 1,
+            "mujoco_tolerance": 0 <= self.mujoco_tolerance <= 0.01,
+            "mujoco_cone": self.mujoco_cone in ("pyramidal", "elliptic"),
+            "mujoco_noslip_iterations": self.mujoco_noslip_iterations >= 0,
         }
         for name, ok in checks.items():
             if not ok:

@@ -103,7 +103,7 @@ def urdf_text(assembly: Assembly, *, collision: str = "pieces", merged: bool = F
         material = ET.SubElement(root, "material", name=half)
         ET.SubElement(material, "color", rgba=_COLOURS[half])
     files = mesh_files(geometry)
-    groups = _link_groups(assembly, merged)
+    groups = link_groups(assembly, merged)
     for members in groups.values():
         _add_link(root, assembly, members, files, collision)
     head = {body: members[0] for members in groups.values() for body in members}
@@ -130,8 +130,8 @@ def urdf_text(assembly: Assembly, *, collision: str = "pieces", merged: bool = F
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def _link_groups(assembly: Assembly, merged: bool) -> dict[int, list[BodyKey]]:
-    """URDF links as lists of bodies, in tree order; the first body gives the frame.
+def link_groups(assembly: Assembly, merged: bool) -> dict[int, list[BodyKey]]:
+    """Model links as lists of bodies, in tree order; the first body gives the frame.
 
     Separate links: one body each. Merged: the bodies bolted together, headed by the
     one the tree enters the group through (a hinge's child, or the root).
@@ -232,9 +232,14 @@ def _digest(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
-def _num(value: float) -> str:
+def num_text(value: float) -> str:
+    """A number as the model files write it (9 significant digits)."""
     return f"{float(value):.9g}"
 
 
-def _vec(values: object) -> str:
-    return " ".join(_num(v + 0.0) for v in np.asarray(values, float).tolist())  # no "-0"
+def vector_text(values: object) -> str:
+    """A vector as space-separated numbers (never ``-0``)."""
+    return " ".join(num_text(v + 0.0) for v in np.asarray(values, float).tolist())
+
+
+_num, _vec = num_text, vector_text

@@ -1,0 +1,197 @@
+"""The MuJoCo engine: a REPY-module robot as a ``RobotInterface``, built from the assembly.
+
+The model is the MJCF of :mod:`hormodular.sim.mjcf` (the CAD's convex pieces and mass
+properties, one body per bolted group, self-collision between non-adjacent bodies, the
+servo as a torque-limited position actuator on a damped joint), compiled in memory with
+the meshes passed as assets. The same drop, settle, trajectory and distance as the
+PyBullet engine (:class:`hormodular.sim.recorder.SteppedEpisode`); one ``mj_step`` call
+per stretch of physics steps, no Python per step. Deterministic: ``reset()`` rebuilds
+the state from the compiled model.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+
+import numpy as np
+
+from hormodular.controller import RobotInterface
+from hormodular.sim.assembly import assemble
+from hormodular.sim.errors import SimError
+from hormodular.sim.geometry import geometry_for
+from hormodular.sim.merging import merging_is_exact
+from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
+from hormodular.sim.recorder import SteppedEpisode
+from hormodular.sim.servo_model import ServoModel
+from hormodular.sim.settings import SimSettings
+
+
+def import_mujoco():
+    """Import mujoco; headless rendering goes through EGL unless the user chose."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    import mujoco
+
+    return mujoco
+
+
+class MujocoRobot(SteppedEpisode, RobotInterface):
+    """A robot of REPY modules simulated in MuJoCo.
+
+    Angles at the interface are degrees (0 = straight, limits ±90), time in s, distance
+    in m, as :class:`hormodular.sim.bullet.SimulatedRobot`. ``start()``/``reset()``
+    restore the compiled model's initial state, drop the robot from
+    ``settings.drop_height_m`` and let it settle ``settings.settle_s`` with joints at 0;
+    the travelled distance is the XY distance of the centre of mass from that pose. Not
+    thread-safe; one instance owns one ``MjModel``/``MjData`` pair.
+
+    Args:
+        robot: a ``hormodular.robots.Robot``.
+        servo: built-in servo name or a ``hormodular.cad.Servo``.
+        settings: physics settings (the ``mujoco_*`` fields, friction, drop, servo).
+        pcb: control board (default: the CAD's choice for the servo).
+        with_visuals: add the print meshes (needed only for rendering).
+    """
+
+    engine = "mujoco"
+
+    def __init__(
+        self,
+        robot: object,
+        *,
+        servo: object = "futaba3003s",
+        settings: SimSettings | None = None,
+        pcb: object | None = None,
+        with_visuals: bool = False,
+    ):
+        mujoco = import_mujoco()
+        from hormodular.sim.bullet import cached_urdf
+
+        self._mj = mujoco
+        self.settings = (settings or SimSettings()).validated()
+        self.robot = robot
+        self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
+        geometry = self.assembly.geometry
+        self.joint_count = len(self.assembly.modules)
+        self.servo = ServoModel(
+            stall_torque_nm=geometry.stall_torque_nm,
+            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
+            p_gain=self.settings.servo_p_gain,
+            deadband_rad=math.radians(self.settings.servo_deadband_deg),
+        )
+        # One body per bolted group always; the pairs that skips get explicit contacts
+        # unless the sweep proves they never touch (hormodular.sim.merging).
+        self.merged = merging_is_exact(self.assembly, cached_urdf(self.assembly))
+        self.mjcf = mjcf_text(
+            self.assembly,
+            MjcfPhysics.from_settings(self.settings),
+            exact_merge=self.merged,
+            with_visuals=with_visuals,
+        )
+        self.model = mujoco.MjModel.from_xml_string(
+            self.mjcf, mesh_assets(geometry, with_visuals=with_visuals)
+        )
+        self.data = mujoco.MjData(self.model)
+        model = self.model
+        joints = [
+            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"joint{i}")
+            for i in range(self.joint_count)
+        ]
+        self._qpos = np.array([model.jnt_qposadr[j] for j in joints], int)
+        self._qvel = np.array([model.jnt_dofadr[j] for j in joints], int)
+        self._root_body = int(
+            model.jnt_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, ROOT_JOINT)]
+        )
+        self._lowest = float(self.assembly.collision_vertices_world()[:, 2].min())
+        self._dt = float(model.opt.timestep)
+        self._steps = 0
+        self._renderer = None
+        self.reset()
+
+    # -------------------------------------------------------- RobotInterface
+    def start(self) -> None:
+        """Begin an episode at the settled rest pose (same as :meth:`reset`)."""
+        self.reset()
+
+    def stop(self) -> None:
+        """End the episode (the model stays loaded)."""
+
+    def reset(self) -> None:
+        """Initial state, robot dropped and settled with joints at 0; clock 0."""
+        mj, model, data, s = self._mj, self.model, self.data, self.settings
+        mj.mj_resetData(model, data)
+        dx, dy, yaw = s.drop_jitter()
+        root = self.assembly.body_origin(self.assembly.root)
+        data.qpos[0:3] = root + np.array([dx, dy, s.drop_height_m - self._lowest])
+        data.qpos[3:7] = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+        data.ctrl[:] = 0.0
+        mj.mj_forward(model, data)
+        self._step(round(s.settle_s / self._dt))
+        self._begin_episode()
+
+    def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
+        """Set the servo targets (degrees, index = module); clamped to ±90."""
+        if len(angles_deg) != self.joint_count:
+            raise SimError(
+                f"expected {self.joint_count} joint angles, got {len(angles_deg)}",
+                source=str(self.assembly.name),
+            )
+        targets = [math.radians(max(-90.0, min(90.0, float(a)))) for a in angles_deg]
+        if self.servo.deadband_rad > 0:
+            measured = self.data.qpos[self._qpos].tolist()
+            targets = [
+                self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
+            ]
+        self.data.ctrl[:] = targets
+
+    def joint_angles(self) -> list[float]:
+        """Measured joint angles (degrees)."""
+        return np.degrees(self.data.qpos[self._qpos]).tolist()
+
+    # --------------------------------------------------------------- helpers
+    def centre_of_mass(self) -> np.ndarray:
+        """(3,) float world centre of mass (m) of the current state."""
+        # mj_step leaves the position-dependent fields at the state before its last
+        # integration; recompute them for the state the clock shows.
+        self._mj.mj_kinematics(self.model, self.data)
+        self._mj.mj_comPos(self.model, self.data)
+        return self.data.subtree_com[self._root_body].copy()
+
+    def joint_speeds(self) -> list[float]:
+        """Joint speeds (rad/s), index = module."""
+        return self.data.qvel[self._qvel].tolist()
+
+    def close(self) -> None:
+        """Release the renderer (the model and data are freed with the object)."""
+        renderer, self._renderer = self._renderer, None
+        if renderer is not None:
+            renderer.close()
+
+    def render_frame(self, width: int, height: int) -> np.ndarray:
+        """(height, width, 3) uint8 picture, camera following the centre of mass."""
+        mj = self._mj
+        if self._renderer is None or (self._renderer.width, self._renderer.height) != (
+            width,
+            height,
+        ):
+            self.close()
+            self._renderer = mj.Renderer(self.model, height, width)
+        com = self.centre_of_mass()
+        vertices = self.assembly.collision_vertices_world()
+        extent = float(np.ptp(vertices[:, :2], axis=0).max())
+        camera = mj.MjvCamera()
+        camera.lookat[:] = [float(com[0]), float(com[1]), 0.02]
+        camera.distance = max(0.35, 1.5 * extent)
+        camera.azimuth, camera.elevation = 125.0, -30.0
+        self._renderer.update_scene(self.data, camera)
+        return np.asarray(self._renderer.render(), np.uint8).copy()
+
+    def _apply_targets(self, targets_rad: Sequence[float]) -> None:
+        """All servo targets (radians) at once, as the benchmark's replay sets them."""
+        self.data.ctrl[:] = targets_rad
+
+    def _step(self, count: int) -> None:
+        if count > 0:
+            self._mj.mj_step(self.model, self.data, nstep=count)
+        self._steps += count
