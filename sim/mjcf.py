@@ -39,7 +39,9 @@ from hormodular.sim.assembly import Assembly, BodyKey, assemble
 from hormodular.sim.geometry import HALVES, ModuleGeometry
 from hormodular.sim.inertia import Inertial, combine
 from hormodular.sim.merging import hidden_pairs
-from hormodular.sim.urdf import link_groups, link_name, num_text as _num, vector_text as _vec
+from hormodular.sim.urdf import link_groups, link_name
+from hormodular.sim.urdf import num_text as _num
+from hormodular.sim.urdf import vector_text as _vec
 
 MESH_FOLDER = "meshes"
 #: Name of the free joint of the root body.
@@ -188,9 +190,7 @@ def mjcf_text(
             continue
         parent = head[joint.parent]
         offset = assembly.body_origin(joint.child) - assembly.body_origin(parent)
-        body = _add_body(
-            elements[parent], assembly, members_of[joint.child], offset, with_visuals
-        )
+        body = _add_body(elements[parent], assembly, members_of[joint.child], offset, with_visuals)
         elements[joint.child] = body
         ET.SubElement(
             body,
