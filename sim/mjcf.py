@@ -14,14 +14,16 @@ prove that those pairs never touch, every such pair of halves gets an explicit c
 ``<pair>``, so the model is exact either way.
 
 The servo is the same P-loop as PyBullet's: commanded speed = gain x (target - angle),
-clamped to the no-load speed. A MuJoCo position actuator with ``kp = gain * d`` and the
-force limited to the stall torque, on a joint with damping ``d = stall torque /
-no-load speed``, gives ``force = d (clip(gain * error, +-no-load speed) - speed)``: the
-clamped command, reached along the motor's torque-speed line (stall torque at rest,
-none at the no-load speed), the damping solved implicitly. The joint carries the
-motor's reflected inertia (``armature``) so that it reaches a new speed in
-:data:`MOTOR_TIME_CONSTANT_S` instead of within one step (which a force-limited
-actuator on a 36 g half cannot do stably).
+clamped to the no-load speed, reached with at most the stall torque. A MuJoCo position
+actuator with ``kp = gain * kv`` and the force limited to the stall torque gives
+``force = kv (gain * (ctrl - angle) - speed)``: a stiff velocity loop (``kv`` =
+:data:`SERVO_KV_NM_S`, solved implicitly by ``implicitfast``) on the commanded speed.
+``ctrl`` is the target itself, or, while an error exceeds what the no-load speed
+allows, ``angle + clip(error)`` (set by the engine, see
+:class:`hormodular.sim.mujoco_engine.MujocoRobot`). The joint carries the motor's
+reflected inertia (``armature``: the stall torque brings it to the no-load speed in
+:data:`MOTOR_TIME_CONSTANT_S`), without which a force-limited actuator on a 36 g half
+cannot be stepped stably at 4 ms.
 """
 
 from __future__ import annotations
@@ -46,9 +48,14 @@ from hormodular.sim.urdf import vector_text as _vec
 MESH_FOLDER = "meshes"
 #: Name of the free joint of the root body.
 ROOT_JOINT = "root"
-#: Time (s) the servo takes to reach a commanded speed (armature / damping): short
-#: against the P-loop's 1 / 8.3 s, long enough for a stable 4 ms step.
+#: Time (s) in which the stall torque brings the motor's reflected inertia (the joint's
+#: armature) to the no-load speed: short against the P-loop's 1 / 8.3 s, long enough
+#: for a stable 4 ms step.
 MOTOR_TIME_CONSTANT_S = 0.01
+#: Velocity-loop gain of the servo actuator (N·m·s/rad): the joint reaches the
+#: commanded speed within a few steps (tests/sim/test_mujoco.py), like PyBullet's
+#: velocity constraint.
+SERVO_KV_NM_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -175,7 +182,7 @@ def mjcf_text(
         ground.set("size", "3 3 1")
         ground.set("material", "floor")
         ET.SubElement(world, "light", pos="0.4 -0.6 2", dir="-0.2 0.3 -1", directional="true")
-    damping = geometry.stall_torque_nm / geometry.no_load_speed_rad_s
+    armature = geometry.stall_torque_nm * MOTOR_TIME_CONSTANT_S / geometry.no_load_speed_rad_s
     groups = link_groups(assembly, merged=True)
     head = {body: members[0] for members in groups.values() for body in members}
     members_of = {members[0]: members for members in groups.values()}
@@ -199,21 +206,23 @@ def mjcf_text(
             type="hinge",
             axis=_vec(np.round(joint.axis_world, 12)),
             range=f"{_num(-math.pi / 2)} {_num(math.pi / 2)}",
-            armature=_num(damping * MOTOR_TIME_CONSTANT_S),
-            damping=_num(damping),
+            armature=_num(armature),
         )
         _order_children(body)
     if not exact_merge:
         _add_hidden_pairs(root, assembly)
     actuators = ET.SubElement(root, "actuator")
     torque = _num(geometry.stall_torque_nm)
-    for module in range(len(assembly.modules)):
+    # In the order MuJoCo numbers the hinges (depth-first through the bodies), so that
+    # actuator k drives the k-th hinge coordinate after the free joint's seven.
+    for hinge in world.iter("joint"):
         ET.SubElement(
             actuators,
             "position",
-            name=f"servo{module}",
-            joint=f"joint{module}",
-            kp=_num(physics.servo_p_gain * damping),
+            name=hinge.get("name", "").replace("joint", "servo"),
+            joint=hinge.get("name", ""),
+            kp=_num(physics.servo_p_gain * SERVO_KV_NM_S),
+            kv=_num(SERVO_KV_NM_S),
             forcerange=f"-{torque} {torque}",
         )
     ET.indent(root)

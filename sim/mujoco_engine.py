@@ -4,9 +4,14 @@ The model is the MJCF of :mod:`hormodular.sim.mjcf` (the CAD's convex pieces and
 properties, one body per bolted group, self-collision between non-adjacent bodies, the
 servo as a torque-limited position actuator on a damped joint), compiled in memory with
 the meshes passed as assets. The same drop, settle, trajectory and distance as the
-PyBullet engine (:class:`hormodular.sim.recorder.SteppedEpisode`); one ``mj_step`` call
-per stretch of physics steps, no Python per step. Deterministic: ``reset()`` rebuilds
-the state from the compiled model.
+PyBullet engine (:class:`hormodular.sim.recorder.SteppedEpisode`). Deterministic:
+``reset()`` rebuilds the state from the compiled model.
+
+Servo: the actuator follows ``gain * (ctrl - angle)``. While every joint's error is
+within ``no-load speed / gain`` the target is ``ctrl`` and MuJoCo steps a whole stretch
+in one ``mj_step`` call (with the target fixed the error only shrinks, so the clamp
+stays idle); otherwise the engine steps one at a time with ``ctrl = angle +
+clip(error)``, the commanded speed clamped to the no-load speed exactly.
 """
 
 from __future__ import annotations
@@ -100,11 +105,24 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         ]
         self._qpos = np.array([model.jnt_qposadr[j] for j in joints], int)
         self._qvel = np.array([model.jnt_dofadr[j] for j in joints], int)
+        # Actuator k drives hinge coordinate 7 + k (mjcf writes them in that order):
+        # the servo loop then works on views of qpos and ctrl, no gathering per step.
+        self._order = self._qpos - 7
+        if sorted(self._order.tolist()) != list(range(self.joint_count)) or any(
+            model.actuator_trnid[k, 0] != joints[i] for i, k in enumerate(self._order)
+        ):
+            raise RuntimeError("MJCF actuators are not in hinge order")  # a writer bug
+        self._hinges = self.data.qpos[7:]
+        self._error = np.zeros(self.joint_count)
+        self._clipped = np.zeros(self.joint_count)
         self._root_body = int(
             model.jnt_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, ROOT_JOINT)]
         )
         self._lowest = float(self.assembly.collision_vertices_world()[:, 2].min())
         self._dt = float(model.opt.timestep)
+        self._targets = np.zeros(self.joint_count)
+        #: Largest error whose commanded speed is within the no-load speed (rad).
+        self._clip_rad = self.servo.no_load_speed_rad_s / self.servo.p_gain
         self._steps = 0
         self._renderer = None
         self.reset()
@@ -125,7 +143,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         root = self.assembly.body_origin(self.assembly.root)
         data.qpos[0:3] = root + np.array([dx, dy, s.drop_height_m - self._lowest])
         data.qpos[3:7] = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
-        data.ctrl[:] = 0.0
+        self._apply_targets(np.zeros(self.joint_count))
         mj.mj_forward(model, data)
         self._step(round(s.settle_s / self._dt))
         self._begin_episode()
@@ -143,7 +161,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
             targets = [
                 self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
             ]
-        self.data.ctrl[:] = targets
+        self._apply_targets(targets)
 
     def joint_angles(self) -> list[float]:
         """Measured joint angles (degrees)."""
@@ -188,10 +206,24 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         return np.asarray(self._renderer.render(), np.uint8).copy()
 
     def _apply_targets(self, targets_rad: Sequence[float]) -> None:
-        """All servo targets (radians) at once, as the benchmark's replay sets them."""
-        self.data.ctrl[:] = targets_rad
+        """All servo targets (radians, index = module) at once, as the replay sets them."""
+        self._targets = np.empty(self.joint_count)
+        self._targets[self._order] = targets_rad
 
     def _step(self, count: int) -> None:
-        if count > 0:
-            self._mj.mj_step(self.model, self.data, nstep=count)
+        """``count`` physics steps with the servo model (see the module docstring)."""
+        mj, model, data, clip = self._mj, self.model, self.data, self._clip_rad
+        targets, angles, ctrl = self._targets, self._hinges, data.ctrl
+        error, clipped, left = self._error, self._clipped, count
+        while left > 0:
+            np.subtract(targets, angles, out=error)
+            np.minimum(error, clip, out=clipped)
+            np.maximum(clipped, -clip, out=clipped)
+            if np.array_equal(error, clipped):
+                ctrl[:] = targets
+                mj.mj_step(model, data, nstep=left)
+                break
+            np.add(angles, clipped, out=ctrl)
+            mj.mj_step(model, data)
+            left -= 1
         self._steps += count
