@@ -1,4 +1,4 @@
-"""Command line: ``hormodular urdf build`` and ``hormodular sim run|render|bench``."""
+"""Command line: ``hormodular urdf|mjcf build`` and ``hormodular sim run|render|bench``."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ log = logging.getLogger("hormodular.sim")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``urdf`` and ``sim`` command groups."""
+    """Add the ``urdf``, ``mjcf`` and ``sim`` command groups."""
     urdf = subparsers.add_parser("urdf", help="simulation models (URDF) from the CAD modules")
     urdf_sub = urdf.add_subparsers(dest="urdf_command", metavar="COMMAND", required=True)
     build = urdf_sub.add_parser("build", help="write ROBOT.urdf and its meshes into --out")
@@ -24,6 +24,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     build.add_argument("--no-check", action="store_true", help="skip the validity checks")
     build.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
     build.set_defaults(func=_urdf_build)
+
+    mjcf = subparsers.add_parser("mjcf", help="MuJoCo models (MJCF) from the CAD modules")
+    mjcf_sub = mjcf.add_subparsers(dest="mjcf_command", metavar="COMMAND", required=True)
+    mjcf_build = mjcf_sub.add_parser("build", help="write ROBOT.xml and its meshes into --out")
+    mjcf_build.add_argument("robot", help="bundled robot name or robot file")
+    _add_servo_options(mjcf_build)
+    mjcf_build.add_argument("--out", type=Path, required=True, help="output folder")
+    mjcf_build.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    mjcf_build.set_defaults(func=_mjcf_build)
 
     sim = subparsers.add_parser("sim", help="simulate gaits and the hormone controller")
     sim_sub = sim.add_subparsers(dest="sim_command", metavar="COMMAND", required=True)
@@ -162,6 +171,25 @@ def _urdf_build(args: argparse.Namespace) -> int:
         print(json.dumps({"robot": robot.name, "urdf": str(path), "checked": not args.no_check}))
     else:
         print(f"wrote {path}" + ("" if args.no_check else " (valid)"))
+    return 0
+
+
+def _mjcf_build(args: argparse.Namespace) -> int:
+    from hormodular.robots import load_robot
+    from hormodular.sim.errors import SimError
+    from hormodular.sim.mjcf import build_mjcf
+    from hormodular.sim.mujoco_engine import import_mujoco
+
+    robot = load_robot(args.robot)
+    path = build_mjcf(robot, _servo(args), args.out)
+    try:  # MuJoCo's own compiler reads the file back
+        import_mujoco().MjModel.from_xml_path(str(path))
+    except ValueError as error:
+        raise SimError(f"MuJoCo rejects the model: {error}", source=str(path)) from None
+    if args.json:
+        print(json.dumps({"robot": robot.name, "mjcf": str(path), "checked": True}))
+    else:
+        print(f"wrote {path} (MuJoCo compiles it)")
     return 0
 
 

@@ -55,7 +55,7 @@ MOTOR_TIME_CONSTANT_S = 0.01
 #: Velocity-loop gain of the servo actuator (N·m·s/rad): the joint reaches the
 #: commanded speed within a few steps (tests/sim/test_mujoco.py), like PyBullet's
 #: velocity constraint.
-SERVO_KV_NM_S = 0.5
+SERVO_KV_NM_S = 0.2
 
 
 @dataclass(frozen=True)
@@ -191,7 +191,7 @@ def mjcf_text(
     elements[root_body] = _add_body(
         world, assembly, members_of[root_body], assembly.body_origin(root_body), with_visuals
     )
-    ET.SubElement(elements[root_body], "freejoint", name=ROOT_JOINT)
+    elements[root_body].insert(0, ET.Element("freejoint", name=ROOT_JOINT))
     for joint in assembly.joints:
         if joint.kind != "revolute":
             continue

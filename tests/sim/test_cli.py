@@ -210,6 +210,28 @@ def test_bench_json_shapes(capsys):
     assert result["merged_links"] is True
     for floor in result["box_chain_floor"].values():
         assert floor["bodies"] == 3 and floor["cpu_real_time_factor"] > 0
+    mujoco = _json(
+        capsys,
+        [
+            "sim",
+            "bench",
+            "Kusanagi-2",
+            "--engine",
+            "mujoco",
+            "--time",
+            "1",
+            "--no-fidelity",
+            "--json",
+        ],
+    )
+    assert set(result) - {"box_chain_floor"} <= set(mujoco)  # today's schema, and more
+    assert mujoco["engine"] == "mujoco" and mujoco["merged_links"] is True
+    assert mujoco["time_step_s"] == pytest.approx(0.004)
+    assert mujoco["speedup_oscillators_cpu"] == pytest.approx(
+        mujoco["oscillators"]["cpu_real_time_factor"] / mujoco["bullet"]["cpu_real_time_factor"],
+        rel=0.01,
+    )
+    assert 0 < mujoco["timers"]["constraint_solver_us"] < mujoco["timers"]["step_us"]
     planar = _json(
         capsys, ["sim", "bench", "Kusanagi-2", "--engine", "planar", "--time", "1", "--json"]
     )

@@ -1,4 +1,4 @@
-"""The ``RobotInterface`` contract, run against both simulation engines."""
+"""The ``RobotInterface`` contract, run against every simulation engine."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from hormodular.sim.episode import simulated_robot
 from hormodular.sim.settings import SimSettings
 
 
-@pytest.fixture(params=["bullet", "planar"])
+@pytest.fixture(params=["bullet", "planar", "mujoco"])
 def sim(request):
     robot = simulated_robot(
         load_robot("Kusanagi-2"), engine=request.param, settings=SimSettings(settle_s=0.3)
