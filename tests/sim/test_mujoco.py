@@ -19,7 +19,7 @@ from hormodular.sim.episode import evaluate_gait
 from hormodular.sim.gaits import default_gait, wave_gait
 from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import hidden_pairs, rigid_groups
-from hormodular.sim.mjcf import build_mjcf, mjcf_text, mesh_assets
+from hormodular.sim.mjcf import build_mjcf, mesh_assets, mjcf_text
 from hormodular.sim.mujoco_engine import MujocoRobot
 from hormodular.sim.settings import SimSettings
 from hormodular.sim.urdf import urdf_text
