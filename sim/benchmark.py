@@ -44,12 +44,20 @@ def bench_oscillators(robot: object) -> list[object]:
     return wave_oscillators(robot, 60.0, 0.0, 120.0, 1.0)
 
 
-def _timed(function, prepare) -> tuple[float, float]:
-    """``(wall_s, cpu_s)`` of ``function()``, after an untimed ``prepare()``."""
-    prepare()
-    wall, cpu = time.perf_counter(), time.process_time()
-    function()
-    return time.perf_counter() - wall, time.process_time() - cpu
+def _timed(function, prepare, *, repeats: int = 1) -> tuple[float, float]:
+    """``(wall_s, cpu_s)`` of ``function()``, after an untimed ``prepare()``.
+
+    With ``repeats`` > 1 the fastest of that many runs (wall and CPU each), as
+    ``timeit`` does: the other runs measure the machine's load, not the code.
+    """
+    best_wall = best_cpu = math.inf
+    for _ in range(repeats):
+        prepare()
+        wall, cpu = time.perf_counter(), time.process_time()
+        function()
+        best_wall = min(best_wall, time.perf_counter() - wall)
+        best_cpu = min(best_cpu, time.process_time() - cpu)
+    return best_wall, best_cpu
 
 
 def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float]:
@@ -88,10 +96,13 @@ def bench_engine(
     controller, each timed in this process, and the engine's own fidelity check. PyBullet
     adds a box chain of as many bodies (``box_chain_floor``); MuJoCo adds a profile of
     one step (``timers``) and PyBullet's oscillator run of the same gait, measured in
-    the same process one after the other (``bullet``, ``speedup_oscillators_cpu``).
+    the same process one after the other, the fastest of three runs each (``bullet``,
+    ``speedup_oscillators_cpu``).
     """
     settings = SimSettings()
-    result = _bench_one(robot, engine, settings, time_s=time_s, servo=servo)
+    # MuJoCo is compared with PyBullet on the oscillator run: best of three each.
+    repeats = 3 if engine == "mujoco" else 1
+    result = _bench_one(robot, engine, settings, time_s=time_s, servo=servo, repeats=repeats)
     sim = result.pop("_sim")
     if fidelity:
         result["fidelity"] = fidelity_check(robot, servo=servo, engine=engine)
@@ -111,7 +122,9 @@ def bench_engine(
         }
     else:
         result["timers"] = mujoco_timers(robot, servo=servo, time_s=min(time_s, 5.0))
-        bullet = _bench_one(robot, "bullet", settings, time_s=time_s, servo=servo, only=True)
+        bullet = _bench_one(
+            robot, "bullet", settings, time_s=time_s, servo=servo, only=True, repeats=repeats
+        )
         bullet.pop("_sim")
         result["bullet"] = bullet["oscillators"]
         result["speedup_oscillators_cpu"] = round(
@@ -130,8 +143,9 @@ def _bench_one(
     time_s: float,
     servo: object,
     only: bool = False,
+    repeats: int = 1,
 ) -> dict[str, object]:
-    """The timed runs of one engine (``only``: the oscillators alone)."""
+    """The timed runs of one engine (``only``: the oscillators alone, best of ``repeats``)."""
     from hormodular.controller import FrequencyTable, ModularRobot, discover, run_open_loop
     from hormodular.sim.episode import simulated_robot
 
@@ -160,7 +174,7 @@ def _bench_one(
     def open_loop() -> None:
         run_open_loop(sim, oscillators, time_s)
 
-    oscillator_s = _timed(open_loop, sim.reset)
+    oscillator_s = _timed(open_loop, sim.reset, repeats=repeats)
     oscillator_speed = 100 * sim.travelled_distance() / sim.time()
     result: dict[str, object] = {
         "oscillators": {**_entry(oscillator_s, time_s), "speed_cm_s": round(oscillator_speed, 3)},

@@ -73,8 +73,8 @@ class MjcfPhysics:
     """
 
     time_step_s: float = 0.004
-    iterations: int = 10
-    tolerance: float = 1e-6
+    iterations: int = 100
+    tolerance: float = 1e-8
     friction: float = 0.5
     cone: str = "pyramidal"
     noslip_iterations: int = 0

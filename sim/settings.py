@@ -51,6 +51,8 @@ class SimSettings:
             agrees with 0.5-1 ms (docs/performance.md).
         mujoco_iterations: MuJoCo constraint-solver (Newton) iterations per step, at most.
         mujoco_tolerance: MuJoCo's solver stops once the cost improves by less than this.
+            1e-8 gives the same speeds as 1e-10 and costs no more; 1e-6 (10 iterations)
+            left MultiDof-11-2's 60/0/120 wave 34 % fast (docs/performance.md).
         mujoco_cone: MuJoCo's friction cone, ``"pyramidal"`` (as PyBullet's) or
             ``"elliptic"``.
         mujoco_noslip_iterations: MuJoCo's extra no-slip iterations (0 = off).
@@ -73,8 +75,8 @@ class SimSettings:
     collision: str = "pieces"
     contact_breaking_threshold_m: float = 0.002
     mujoco_time_step_s: float = 0.004
-    mujoco_iterations: int = 10
-    mujoco_tolerance: float = 1e-6
+    mujoco_iterations: int = 100
+    mujoco_tolerance: float = 1e-8
     mujoco_cone: str = "pyramidal"
     mujoco_noslip_iterations: int = 0
     seed: int | None = None
