@@ -177,8 +177,10 @@ def mjcf_text(
             width="64",
             height="64",
         )
-        # 10 cm tiles: the texture (2 x 2 tiles) repeats every 20 cm.
-        ET.SubElement(asset, "material", name="floor", texture="tiles", texrepeat="5 5")
+        # 10 cm tiles: the texture (2 x 2 tiles) repeats 5 times a metre.
+        ET.SubElement(
+            asset, "material", name="floor", texture="tiles", texrepeat="5 5", texuniform="true"
+        )
         ground.set("size", "3 3 1")
         ground.set("material", "floor")
         ET.SubElement(world, "light", pos="0.4 -0.6 2", dir="-0.2 0.3 -1", directional="true")

@@ -158,6 +158,15 @@ def test_oversized_upload_is_413(tmp_path: Path) -> None:
         assert small.post("/api/runs", data=form, files=huge).status_code == 413
 
 
+def test_the_run_spec_takes_every_engine(client: TestClient) -> None:
+    for engine in ("bullet", "planar", "mujoco"):
+        created = client.post("/api/runs", json={**TINY, "engine": engine})
+        assert created.status_code == 201, created.text
+        run_id = created.json()["id"]
+        assert client.get(f"/api/runs/{run_id}").json()["spec"]["engine"] == engine
+        client.post(f"/api/runs/{run_id}/cancel")
+
+
 def test_create_list_get_and_cancel(any_client: TestClient) -> None:
     client = any_client
     created = client.post("/api/runs", json={**TINY, "optimizer": "cmaes"})

@@ -151,3 +151,18 @@ def test_role_table_replay_with_the_default_protocol(reference_run: Path) -> Non
     assert role_run["protocol"] == id_run["protocol"] == "general"
     assert role_run["safe_gait"] == [] and role_run["distance_m"] > 0
     assert role_run["distance_m"] == pytest.approx(id_run["distance_m"], rel=1e-6)
+
+
+def test_a_mujoco_run_is_the_same_with_one_and_two_workers(tmp_path: Path) -> None:
+    runs = []
+    for workers in ("1", "2"):
+        out = tmp_path / f"mujoco-{workers}"
+        done = _hormodular(
+            "evolve", "run", ROBOT, *BUDGET, "--engine", "mujoco", "--workers", workers,
+            "--out", str(out),
+        )  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        runs.append(_results(out))
+    assert runs[0] == runs[1]
+    spec = json.loads((tmp_path / "mujoco-1" / "state.json").read_text())["spec"]
+    assert spec["engine"] == "mujoco"
