@@ -1,8 +1,8 @@
-"""Build stage ``sim``: the URDF of every bundled robot for every built-in servo.
+"""Build stage ``sim``: the URDF and MJCF of every bundled robot for every built-in servo.
 
-Writes ``out/sim/urdf/<servo>/<robot>.urdf`` with the module meshes shared in
-``out/sim/urdf/<servo>/meshes/``. The URDFs come from the CAD modules (computed
-here, so the stage does not depend on the ``cad`` stage's files).
+Writes ``out/sim/urdf/<servo>/<robot>.urdf`` and ``out/sim/mjcf/<servo>/<robot>.xml``
+with the module meshes shared in each folder's ``meshes/``. The models come from the
+CAD modules (computed here, so the stage does not depend on the ``cad`` stage's files).
 """
 
 from __future__ import annotations
@@ -14,10 +14,11 @@ from hormodular.build import Artifact
 
 
 def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
-    """Write the URDFs and return one artifact per servo folder."""
+    """Write the URDFs and MJCFs and return one artifact per servo folder."""
     from hormodular.cad import builtin_servos, load_servo
     from hormodular.robots import bundled_robot_names, load_robot
     from hormodular.sim.errors import SimError
+    from hormodular.sim.mjcf import build_mjcf
     from hormodular.sim.urdf import build_urdf
 
     artifacts = []
@@ -25,15 +26,20 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     for servo_name in builtin_servos():
         servo = load_servo(servo_name)
         folder = Path(out) / "sim" / "urdf" / servo_name
+        mjcf_folder = Path(out) / "sim" / "mjcf" / servo_name
         written = []
         for robot in robots:
             try:
                 written.append(build_urdf(robot, servo, folder))
+                build_mjcf(robot, servo, mjcf_folder)
             except SimError as error:  # e.g. a robot the modules cannot assemble
                 raise SimError(f"{servo_name}: {error.problem}", source=robot.name) from None
             if json_lines:
                 print(json.dumps({"stage": "sim", "servo": servo_name, "robot": robot.name}))
         artifacts.append(
             Artifact(folder, f"URDF of {len(written)} robots with {servo_name} modules")
+        )
+        artifacts.append(
+            Artifact(mjcf_folder, f"MJCF of {len(written)} robots with {servo_name} modules")
         )
     return artifacts

@@ -1,4 +1,5 @@
-"""Build stage ``sim``: a URDF per bundled robot and built-in servo, loadable by PyBullet."""
+"""Build stage ``sim``: a URDF (PyBullet loads it) and an MJCF (MuJoCo compiles it) per
+bundled robot and built-in servo."""
 
 from __future__ import annotations
 
@@ -14,9 +15,11 @@ def test_the_stage_writes_every_robot_for_every_servo(build_dir):
     from hormodular.sim.bullet import import_pybullet, quiet_stdout
 
     folder = build_dir / "sim" / "urdf"
-    if not folder.is_dir():  # run alone: build here (make test built it already)
+    if not folder.is_dir() or not (build_dir / "sim" / "mjcf").is_dir():  # run alone
         artifacts = build(build_dir)
-        assert {a.path.name for a in artifacts} == set(builtin_servos())
+        assert {(a.path.parent.name, a.path.name) for a in artifacts} == {
+            (kind, servo) for kind in ("urdf", "mjcf") for servo in builtin_servos()
+        }
     p = import_pybullet()
     with quiet_stdout():
         client = p.connect(p.DIRECT)
@@ -28,3 +31,9 @@ def test_the_stage_writes_every_robot_for_every_servo(build_dir):
                 assert p.getNumJoints(body, physicsClientId=client) >= 1
     finally:
         p.disconnect(client)
+    import mujoco
+
+    for servo in builtin_servos():
+        for robot in bundled_robot_names():
+            path = build_dir / "sim" / "mjcf" / servo / f"{robot}.xml"
+            assert mujoco.MjModel.from_xml_path(str(path)).nu >= 1
