@@ -7,7 +7,8 @@ need=()
 have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 
 base_packages=(gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev
-  postgresql chromium chromium-driver pkg-config g++ make xvfb fonts-dejavu-core)
+  postgresql chromium chromium-driver pkg-config g++ make xvfb fonts-dejavu-core
+  libegl1 libegl-mesa0 libgl1-mesa-dri)  # the last three: MuJoCo renders headless via EGL
 kicad_packages=(kicad kicad-symbols kicad-footprints)
 
 for p in "${base_packages[@]}"; do have "$p" || need+=("$p"); done

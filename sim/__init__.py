@@ -1,11 +1,12 @@
 """hormodular.sim: simulation models from the CAD modules and the gait simulators.
 
-``build_urdf`` writes a robot's URDF; ``SimulatedRobot`` (PyBullet) and ``PlanarRobot``
-(pymunk, all-parallel hinge robots) implement the controller's ``RobotInterface``;
+``build_urdf`` / ``build_mjcf`` write a robot's URDF / MJCF; ``SimulatedRobot``
+(PyBullet), ``MujocoRobot`` (MuJoCo) and ``PlanarRobot`` (pymunk, all-parallel hinge
+robots) implement the controller's ``RobotInterface``;
 ``evaluate_gait`` runs one episode and returns an :class:`Episode`.
 
 Names are loaded on first use, so ``import hormodular.sim`` stays cheap (no pybullet,
-pymunk or scipy until a simulator is made).
+mujoco, pymunk or scipy until a simulator is made).
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ _EXPORTS = {
     "default_gait": "hormodular.sim.gaits",
     "Inertial": "hormodular.sim.inertia",
     "PlanarRobot": "hormodular.sim.planar",
+    "MujocoRobot": "hormodular.sim.mujoco_engine",
+    "build_mjcf": "hormodular.sim.mjcf",
     "ServoModel": "hormodular.sim.servo_model",
     "SimSettings": "hormodular.sim.settings",
     "SimulatedRobot": "hormodular.sim.bullet",
