@@ -164,12 +164,7 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
         geometry = self.assembly.geometry
         self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel(
-            stall_torque_nm=geometry.stall_torque_nm,
-            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
-            p_gain=self.settings.servo_p_gain,
-            deadband_rad=math.radians(self.settings.servo_deadband_deg),
-        )
+        self.servo = ServoModel.for_module(geometry, self.settings)
         self._p = pybullet
         with quiet_stdout():  # pybullet prints its build banner on connect
             self._client: int | None = pybullet.connect(pybullet.DIRECT)

@@ -79,12 +79,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
         geometry = self.assembly.geometry
         self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel(
-            stall_torque_nm=geometry.stall_torque_nm,
-            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
-            p_gain=self.settings.servo_p_gain,
-            deadband_rad=math.radians(self.settings.servo_deadband_deg),
-        )
+        self.servo = ServoModel.for_module(geometry, self.settings)
         # One body per bolted group always; the pairs that skips get explicit contacts
         # unless the sweep proves they never touch (hormodular.sim.merging).
         self.merged = merging_is_exact(self.assembly, cached_urdf(self.assembly))

@@ -86,12 +86,7 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
         self.u = np.cross([0.0, 0.0, 1.0], self.axis)
         geometry = self.assembly.geometry
         self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel(
-            stall_torque_nm=geometry.stall_torque_nm,
-            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
-            p_gain=self.settings.servo_p_gain,
-            deadband_rad=math.radians(self.settings.servo_deadband_deg),
-        )
+        self.servo = ServoModel.for_module(geometry, self.settings)
         self._dt = self.settings.planar_time_step_s
         self._groups = self._rigid_groups()
         self.reset()

@@ -9,6 +9,7 @@ smaller than it uncorrected (a real servo ignores pulse-width changes of a few Â
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 
@@ -27,6 +28,16 @@ class ServoModel:
     no_load_speed_rad_s: float
     p_gain: float = 8.3
     deadband_rad: float = 0.0
+
+    @classmethod
+    def for_module(cls, geometry: object, settings: object) -> ServoModel:
+        """The servo of a ``ModuleGeometry`` with the gain and deadband of ``SimSettings``."""
+        return cls(
+            stall_torque_nm=geometry.stall_torque_nm,  # type: ignore[attr-defined]
+            no_load_speed_rad_s=geometry.no_load_speed_rad_s,  # type: ignore[attr-defined]
+            p_gain=settings.servo_p_gain,  # type: ignore[attr-defined]
+            deadband_rad=math.radians(settings.servo_deadband_deg),  # type: ignore[attr-defined]
+        )
 
     def commanded_speed(self, target_rad: float, angle_rad: float) -> float:
         """Joint speed (rad/s) the servo asks its motor for at this error."""

@@ -1,4 +1,5 @@
-"""PyBullet engine: servo model, rest pose, the thesis' sanity tests, determinism, failures."""
+"""PyBullet engine: servo model, rest pose, the thesis' sanity tests (on MuJoCo too),
+determinism, failures."""
 
 from __future__ import annotations
 
@@ -83,20 +84,29 @@ def test_the_servo_follows_the_p_loop_and_its_speed_limit():
         sim.close()
 
 
-def test_thesis_two_module_snake_moves_more_than_10_cm_in_5_s():
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_thesis_two_module_snake_moves_more_than_10_cm_in_5_s(engine):
     snake = load_robot("Kusanagi-2")
-    episode = evaluate_gait(snake, wave_gait(snake, 60.0, 0.0, 120.0), 1.0, time_s=5.0)
+    gait = wave_gait(snake, 60.0, 0.0, 120.0)
+    episode = evaluate_gait(snake, gait, 1.0, time_s=5.0, engine=engine)
     assert not episode.failed
     assert episode.distance_m > 0.10
 
 
-def test_thesis_tripod_moves_more_than_1_cm_in_25_s_under_the_hormone_controller():
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_thesis_tripod_moves_more_than_1_cm_in_25_s_under_the_hormone_controller(engine):
     tripod = load_robot("MultiDof-7-tripod")
     _, gait, frequency = default_gait(tripod)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", OscillatorLimitWarning)  # thesis row A + |O| > 90
         episode = evaluate_gait(
-            tripod, gait, frequency, time_s=25.0, controller="hormone", protocol="thesis"
+            tripod,
+            gait,
+            frequency,
+            time_s=25.0,
+            controller="hormone",
+            protocol="thesis",
+            engine=engine,
         )
     assert not episode.failed and episode.distance_m > 0.01
     # Digest: legs 4, 5, 6 end as 83523, 83522, 83524; the head keeps 31466.

@@ -1,22 +1,23 @@
-"""MuJoCo engine: the MJCF read by MuJoCo's compiler, servo model, rest pose, thesis sanity
-tests, determinism."""
+"""MuJoCo engine: the MJCF read by MuJoCo's compiler, servo model, rest pose, determinism.
+
+The thesis' sanity tests run on both 3-D engines in ``test_bullet.py``.
+"""
 
 from __future__ import annotations
 
 import math
 import re
-import warnings
 
 import mujoco
 import numpy as np
 import pytest
 
 from hormodular.cad import builtin_servos, load_servo
-from hormodular.controller import OscillatorLimitWarning, RobotInterface
+from hormodular.controller import RobotInterface
 from hormodular.robots import bundled_robot_names, load_robot
 from hormodular.sim.assembly import assemble
 from hormodular.sim.episode import evaluate_gait
-from hormodular.sim.gaits import default_gait, wave_gait
+from hormodular.sim.gaits import wave_gait
 from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import hidden_pairs, rigid_groups
 from hormodular.sim.mjcf import build_mjcf, mesh_assets, mjcf_text
@@ -139,36 +140,6 @@ def test_the_servo_follows_the_p_loop_its_speed_limit_and_stall_torque():
         assert moved <= limit * 20 * sim.time_step_s
     finally:
         sim.close()
-
-
-@pytest.mark.slow
-def test_thesis_two_module_snake_moves_more_than_10_cm_in_5_s():
-    snake = load_robot("Kusanagi-2")
-    gait = wave_gait(snake, 60.0, 0.0, 120.0)
-    episode = evaluate_gait(snake, gait, 1.0, time_s=5.0, engine="mujoco")
-    assert not episode.failed
-    assert episode.distance_m > 0.10
-
-
-@pytest.mark.slow
-def test_thesis_tripod_moves_more_than_1_cm_in_25_s_under_the_hormone_controller():
-    tripod = load_robot("MultiDof-7-tripod")
-    _, gait, frequency = default_gait(tripod)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", OscillatorLimitWarning)  # thesis row A + |O| > 90
-        episode = evaluate_gait(
-            tripod,
-            gait,
-            frequency,
-            time_s=25.0,
-            controller="hormone",
-            protocol="thesis",
-            engine="mujoco",
-        )
-    assert not episode.failed and episode.distance_m > 0.01
-    # Digest: legs 4, 5, 6 end as 83523, 83522, 83524; the head keeps 31466.
-    assert episode.ids is not None
-    assert {k: episode.ids[k] for k in (0, 4, 5, 6)} == {0: 31466, 4: 83523, 5: 83522, 6: 83524}
 
 
 @pytest.mark.slow
