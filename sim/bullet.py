@@ -27,12 +27,10 @@ from pathlib import Path
 import numpy as np
 
 from hormodular.controller import RobotInterface
-from hormodular.sim.assembly import Assembly, assemble
+from hormodular.sim.assembly import Assembly
 from hormodular.sim.errors import SimError
-from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.recorder import SteppedEpisode
-from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
 from hormodular.sim.urdf import urdf_text, write_meshes
 
@@ -159,12 +157,7 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         with_visuals: bool = False,
     ):
         pybullet = import_pybullet()
-        self.settings = (settings or SimSettings()).validated()
-        self.robot = robot
-        self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
-        geometry = self.assembly.geometry
-        self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel.for_module(geometry, self.settings)
+        self._set_up(robot, servo, settings, pcb)
         self._p = pybullet
         with quiet_stdout():  # pybullet prints its build banner on connect
             self._client: int | None = pybullet.connect(pybullet.DIRECT)

@@ -23,13 +23,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from hormodular.controller import RobotInterface
-from hormodular.sim.assembly import assemble
 from hormodular.sim.errors import SimError
-from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
 from hormodular.sim.recorder import SteppedEpisode
-from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
 
 
@@ -74,12 +71,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         from hormodular.sim.bullet import cached_urdf
 
         self._mj = mujoco
-        self.settings = (settings or SimSettings()).validated()
-        self.robot = robot
-        self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
-        geometry = self.assembly.geometry
-        self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel.for_module(geometry, self.settings)
+        geometry = self._set_up(robot, servo, settings, pcb)
         # One body per bolted group always; the pairs that skips get explicit contacts
         # unless the sweep proves they never touch (hormodular.sim.merging).
         self.merged = merging_is_exact(self.assembly, cached_urdf(self.assembly))

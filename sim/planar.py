@@ -17,12 +17,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from hormodular.controller import RobotInterface
-from hormodular.sim.assembly import Assembly, BodyKey, assemble
+from hormodular.sim.assembly import Assembly, BodyKey
 from hormodular.sim.errors import SimError
-from hormodular.sim.geometry import geometry_for
 from hormodular.sim.inertia import combine
 from hormodular.sim.recorder import SteppedEpisode
-from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
 
 _GRAVITY = 9.81
@@ -79,14 +77,9 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
         with_visuals: bool = False,
     ):
         del with_visuals  # the side view is drawn from the collision hulls
-        self.settings = (settings or SimSettings()).validated()
-        self.robot = robot
-        self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
+        self._set_up(robot, servo, settings, pcb)
         self.axis = planar_axis(self.assembly)
         self.u = np.cross([0.0, 0.0, 1.0], self.axis)
-        geometry = self.assembly.geometry
-        self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel.for_module(geometry, self.settings)
         self._dt = self.settings.planar_time_step_s
         self._groups = self._rigid_groups()
         self.reset()

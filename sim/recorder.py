@@ -28,6 +28,21 @@ class SteppedEpisode:
     _dt: float
     _steps: int
 
+    def _set_up(self, robot: object, servo: object, settings: object, pcb: object) -> object:
+        """Settings, robot, assembly, joint count and servo model; the module geometry."""
+        from hormodular.sim.assembly import assemble
+        from hormodular.sim.geometry import geometry_for
+        from hormodular.sim.servo_model import ServoModel
+        from hormodular.sim.settings import SimSettings
+
+        self.settings = (settings or SimSettings()).validated()  # type: ignore[attr-defined]
+        self.robot = robot
+        self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
+        self.joint_count = len(self.assembly.modules)
+        geometry = self.assembly.geometry
+        self.servo = ServoModel.for_module(geometry, self.settings)
+        return geometry
+
     def _begin_episode(self) -> None:
         self._steps = 0
         self._clock_s = 0.0
