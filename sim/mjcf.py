@@ -40,7 +40,8 @@ from hormodular.fileio import write_bytes_atomic, write_text_atomic
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
 from hormodular.sim.geometry import HALVES, ModuleGeometry
 from hormodular.sim.inertia import Inertial, combine
-from hormodular.sim.merging import hidden_pairs
+from hormodular.sim.bullet import cached_urdf
+from hormodular.sim.merging import hidden_pairs, merging_is_exact
 from hormodular.sim.urdf import link_groups, link_name
 from hormodular.sim.urdf import num_text as _num
 from hormodular.sim.urdf import vector_text as _vec
@@ -314,9 +315,6 @@ def _add_hidden_pairs(root: ET.Element, assembly: Assembly) -> None:
 
 def write_mjcf(assembly: Assembly, out_dir: Path, physics: MjcfPhysics | None = None) -> Path:
     """Write ``out_dir/<robot>.xml`` and the shared meshes; return the MJCF path."""
-    from hormodular.sim.bullet import cached_urdf
-    from hormodular.sim.merging import merging_is_exact
-
     out_dir = Path(out_dir)
     for relative, data in mesh_assets(assembly.geometry).items():
         target = out_dir / relative

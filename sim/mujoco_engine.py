@@ -2,7 +2,7 @@
 
 The model is the MJCF of :mod:`hormodular.sim.mjcf` (the CAD's convex pieces and mass
 properties, one body per bolted group, self-collision between non-adjacent bodies, the
-servo as a torque-limited position actuator on a damped joint), compiled in memory with
+servo as a stiff velocity loop limited to the stall torque), compiled in memory with
 the meshes passed as assets. The same drop, settle, trajectory and distance as the
 PyBullet engine (:class:`hormodular.sim.recorder.SteppedEpisode`). Deterministic:
 ``reset()`` rebuilds the state from the compiled model.
@@ -23,6 +23,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from hormodular.controller import RobotInterface
+from hormodular.sim.bullet import cached_urdf
 from hormodular.sim.errors import SimError
 from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
@@ -33,7 +34,7 @@ from hormodular.sim.settings import SimSettings
 def import_mujoco():
     """Import mujoco; headless rendering goes through EGL unless the user chose."""
     os.environ.setdefault("MUJOCO_GL", "egl")
-    import mujoco
+    import mujoco  # here, not at the top: MUJOCO_GL must be set before the import
 
     return mujoco
 
@@ -68,8 +69,6 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         with_visuals: bool = False,
     ):
         mujoco = import_mujoco()
-        from hormodular.sim.bullet import cached_urdf
-
         self._mj = mujoco
         geometry = self._set_up(robot, servo, settings, pcb)
         # One body per bolted group always; the pairs that skips get explicit contacts
