@@ -38,9 +38,9 @@ from scipy.spatial.transform import Rotation
 
 from hormodular.fileio import write_bytes_atomic, write_text_atomic
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
+from hormodular.sim.bullet import cached_urdf
 from hormodular.sim.geometry import HALVES, ModuleGeometry
 from hormodular.sim.inertia import Inertial, combine
-from hormodular.sim.bullet import cached_urdf
 from hormodular.sim.merging import hidden_pairs, merging_is_exact
 from hormodular.sim.urdf import link_groups, link_name
 from hormodular.sim.urdf import num_text as _num
