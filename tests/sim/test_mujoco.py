@@ -155,3 +155,21 @@ def test_episodes_are_deterministic():
         snake, gait, 1.0, time_s=2.0, engine="mujoco", settings=SimSettings(seed=7)
     )
     assert seeded.distance_m != first.distance_m
+
+
+@pytest.mark.slow
+def test_non_adjacent_bodies_collide_when_a_snake_coils_up():
+    sim = MujocoRobot(load_robot("Kusanagi-8"), settings=SimSettings(settle_s=0.2))
+    try:
+        sim.set_joint_angles([90.0] * 8)
+        sim.advance(2.0)
+        model, data = sim.model, sim.data
+        touching = []
+        for contact in data.contact[: data.ncon]:
+            a, b = model.geom_bodyid[contact.geom1], model.geom_bodyid[contact.geom2]
+            if 0 not in (a, b) and model.body_parentid[a] != b and model.body_parentid[b] != a:
+                touching.append(contact.dist)
+        # The coiled snake's tail meets its head: they touch and do not pass through.
+        assert touching and min(touching) > -0.002
+    finally:
+        sim.close()
