@@ -223,10 +223,9 @@ def mujoco_timers(
     callback adds its own overhead (about 0.1 µs a call), so the shares, not the
     totals, are the figures to read.
     """
-    import mujoco
+    from hormodular.sim.mujoco_engine import MujocoRobot, import_mujoco
 
-    from hormodular.sim.mujoco_engine import MujocoRobot
-
+    mujoco = import_mujoco()
     sim = MujocoRobot(robot, servo=servo)
     oscillators = bench_oscillators(robot)
     per_control = round(0.02 / sim.time_step_s)

@@ -180,7 +180,14 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
             height,
         ):
             self.close()
-            self._renderer = mj.Renderer(self.model, height, width)
+            try:
+                self._renderer = mj.Renderer(self.model, height, width)
+            except mj.FatalError as error:  # mujoco imported before MUJOCO_GL was set
+                raise SimError(
+                    f"MuJoCo cannot render here ({error}); set MUJOCO_GL=egl before "
+                    "mujoco is first imported",
+                    field="MUJOCO_GL",
+                ) from None
         com = self.centre_of_mass()
         vertices = self.assembly.collision_vertices_world()
         extent = float(np.ptp(vertices[:, :2], axis=0).max())

@@ -31,8 +31,9 @@ def test_the_stage_writes_every_robot_for_every_servo(build_dir):
                 assert p.getNumJoints(body, physicsClientId=client) >= 1
     finally:
         p.disconnect(client)
-    import mujoco
+    from hormodular.sim.mujoco_engine import import_mujoco
 
+    mujoco = import_mujoco()
     for servo in builtin_servos():
         for robot in bundled_robot_names():
             path = build_dir / "sim" / "mjcf" / servo / f"{robot}.xml"

@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 import re
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -21,9 +20,11 @@ from hormodular.sim.gaits import wave_gait
 from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import hidden_pairs, rigid_groups
 from hormodular.sim.mjcf import build_mjcf, mesh_assets, mjcf_text
-from hormodular.sim.mujoco_engine import MujocoRobot
+from hormodular.sim.mujoco_engine import MujocoRobot, import_mujoco
 from hormodular.sim.settings import SimSettings
 from hormodular.sim.urdf import urdf_text
+
+mujoco = import_mujoco()  # sets MUJOCO_GL first, so that later renders find EGL
 
 #: Digest: hinge axis at the centre of a 55 x 55 mm (Futaba) / 38 x 38 mm (SG90) section.
 HINGE_HEIGHT_M = {"futaba3003s": 0.0275, "towerpro-sg90": 0.019}
