@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+
+from hormodular import argtypes
 
 log = logging.getLogger("hormodular.controller")
 
@@ -16,7 +19,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "id",
         help="module ID from the IDcalculator notation (or the notation of an ID)",
         description='Compute a module ID (thesis eq. 5.1) from the notation "((L,90), X, '
-        '(R, 270), X)" (entries for connectors F, R, B, L; X = free), or decode an ID.',
+        '(R, 270), X)" (entries for connectors F, R, B, L; X = free), or decode an ID '
+        "(a leg's final ID, 83521 + limb, gives its limb).",
     )
     id_parser.add_argument("notation", help='e.g. "((L,90), X, (R, 270), X)" or 82644')
     id_parser.add_argument("--json", action="store_true", help="JSON on stdout")
@@ -49,7 +53,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "hormone-bench",
         help="concurrent modules on lossy links: convergence and wrong-gait time (bench)",
     )
-    bench_parser.add_argument("--seeds", type=int, default=10)
+    bench_parser.add_argument("--seeds", type=argtypes.integer(maximum=10_000), default=10)
     bench_parser.add_argument("--duration", type=float, default=10.0, help="simulated s per run")
     bench_parser.add_argument("--lifetimes", type=int, nargs="+", default=[1, 4, 8])
     bench_parser.add_argument("--json", action="store_true", help="JSON lines on stdout")
@@ -57,10 +61,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_id(args: argparse.Namespace) -> int:
-    """Print the ID of a notation, or the notation of an ID."""
-    from hormodular.controller.module_id import decode_module_id, id_from_notation, id_to_notation
+    """Print the ID of a notation, the notation of an ID, or the limb of a leg's final ID."""
+    from hormodular.controller.module_id import (
+        LEG_ID_BASE,
+        LEG_ID_MAX,
+        decode_module_id,
+        id_from_notation,
+        id_to_notation,
+    )
 
     text = args.notation.strip()
+    if text.isdigit() and LEG_ID_BASE <= int(text) <= LEG_ID_MAX:
+        limb = int(text) - LEG_ID_BASE
+        if args.json:
+            print(json.dumps({"id": int(text), "notation": None, "leg_limb": limb}))
+        else:
+            print(
+                f"leg of limb {limb} (a leg's final ID is {LEG_ID_BASE} + limb, thesis 6.3.3; "
+                "its topology ID is in 'discover --protocol thesis')"
+            )
+        return 0
     if text.isdigit():
         value = int(text)
         decode_module_id(value)  # validates
@@ -157,4 +177,34 @@ def add_protocol_options(parser: argparse.ArgumentParser) -> None:
         default=[],
         metavar="PATH",
         help="general protocol: a role gait table file or a folder of them (repeatable)",
+    )
+
+
+def check_role_tables(robot: object, tables: Mapping[str, object], paths: Sequence[Path]) -> None:
+    """Refuse ``--role-table`` files none of which is for ``robot``'s configuration.
+
+    Without the check the robot silently runs the bundled table (or stands still).
+
+    Raises:
+        ControllerError: ``tables`` is not empty and holds no table with the signature
+            the general protocol finds for ``robot``; both signatures are named.
+    """
+    from hormodular.controller.errors import ControllerError
+    from hormodular.controller.network import discover
+
+    if not tables:
+        return
+    signature = discover(robot, protocol="general").signature  # type: ignore[arg-type]
+    if signature in tables:
+        return
+    given = ", ".join(
+        f"{key}" + (f" ({table.robot})" if getattr(table, "robot", "") else "")
+        for key, table in sorted(tables.items())
+    )
+    raise ControllerError(
+        f"no role table for this robot: {robot.name} has signature {signature}, the "  # type: ignore[attr-defined]
+        f"files hold {given} (an 'evolve run' of this robot writes one, role-gait-table.txt; "
+        "or drop --role-table)",
+        source=", ".join(map(str, paths)),
+        field="--role-table",
     )

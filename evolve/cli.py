@@ -10,6 +10,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
 from hormodular.modules import module_exists
@@ -32,6 +33,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--de-f", type=float, default=1.0, help="DE differential weight F (1)")
     run.add_argument("--de-cr", type=float, default=0.9, help="DE crossover rate CR (0.9)")
     run.add_argument("--sigma0", type=float, default=0.5, help="CMA-ES initial step size (0.5)")
+    servo = run.add_mutually_exclusive_group()
+    servo.add_argument("--servo", default="futaba3003s", help="built-in servo (futaba3003s)")
+    servo.add_argument("--servo-file", type=Path, help="servo description file")
+    board = run.add_mutually_exclusive_group()
+    board.add_argument("--pcb", help="built-in board (default: the servo's default_pcb)")
+    board.add_argument("--pcb-file", type=Path, help="board description file")
     _add_execution(run)
     run.set_defaults(func=_run)
 
@@ -54,7 +61,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     compare.add_argument("robot", help="bundled robot name or robot file")
     _add_budget(compare)
     compare.add_argument(
-        "--seeds", type=int, nargs="+", default=[1, 2, 3], help="seeds (default 1 2 3)"
+        "--seeds", type=argtypes.seed, nargs="+", default=[1, 2, 3], help="seeds (default 1 2 3)"
     )
     compare.add_argument(
         "--optimizers",
@@ -80,10 +87,24 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 
 
 def _add_budget(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--population", type=int, default=40, help="individuals (default 40)")
-    parser.add_argument("--generations", type=int, default=16, help="generations (default 16)")
     parser.add_argument(
-        "--time", type=float, default=30.0, dest="time_s", help="seconds per evaluation (30)"
+        "--population",
+        type=argtypes.integer(maximum=10_000),
+        default=40,
+        help="individuals (default 40)",
+    )
+    parser.add_argument(
+        "--generations",
+        type=argtypes.integer(maximum=100_000),
+        default=16,
+        help="generations (default 16)",
+    )
+    parser.add_argument(
+        "--time",
+        type=argtypes.number(maximum=argtypes.MAX_SIM_SECONDS),
+        default=30.0,
+        dest="time_s",
+        help="seconds per evaluation (30)",
     )
     parser.add_argument("--engine", choices=ENGINES, default="bullet")
 
@@ -156,6 +177,8 @@ _FLAGS = {
     "amplitude_max_deg": "--amplitude-max",
     "offset_max_deg": "--offset-max",
     "frequency_max_hz": "--frequency-max",
+    "servo": "--servo",
+    "pcb": "--pcb",
 }
 
 
@@ -196,6 +219,8 @@ def _spec_from_args(args: argparse.Namespace) -> Any:
         de_f=args.de_f,
         de_cr=args.de_cr,
         cmaes_sigma0=args.sigma0,
+        servo=str(args.servo_file.resolve()) if args.servo_file else args.servo,
+        pcb=str(args.pcb_file.resolve()) if args.pcb_file else args.pcb,
     )
 
 

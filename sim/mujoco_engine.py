@@ -153,6 +153,15 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         """Measured joint angles (degrees)."""
         return np.degrees(self.data.qpos[self._qpos]).tolist()
 
+    def base_pose(self) -> tuple[list[float], list[float]]:
+        """World pose of the root body's frame (its hinge point): ``(xyz m, xyzw)``.
+
+        The free joint's coordinates are that frame's pose (MuJoCo stores the quaternion
+        as wxyz; the interface speaks xyzw).
+        """
+        x, y, z, w, qx, qy, qz = (float(v) for v in self.data.qpos[0:7])
+        return [x, y, z], [qx, qy, qz, w]
+
     # --------------------------------------------------------------- helpers
     def centre_of_mass(self) -> np.ndarray:
         """(3,) float world centre of mass (m) of the current state."""

@@ -227,3 +227,41 @@ def test_robot_file_upload(client: TestClient, tmp_path: Path) -> None:
     assert bad_bounds.status_code == 422 and error_fields(bad_bounds) == ["bounds"]
     binary = {"robot_file": ("x.yaml", b"\xff\xfe\x00", "application/octet-stream")}
     assert error_fields(client.post("/api/runs", data=form, files=binary)) == ["robot_file"]
+
+
+def test_docs_page_loads_every_asset_from_the_service(client: TestClient) -> None:
+    page = client.get("/docs")
+    assert page.status_code == 200 and "text/html" in page.headers["content-type"]
+    assets = re.findall(r"""(?:src|href)=["']([^"']+)["']""", page.text)
+    assert "/docs-assets/swagger-ui-bundle.js" in assets
+    assert "/docs-assets/swagger-ui.css" in assets
+    for url in assets:
+        assert url.startswith("/"), f"{url} is not served by the service"
+        fetched = client.get(url)
+        assert fetched.status_code == 200 and len(fetched.content) > 500, url
+    assert "cdn" not in page.text.lower() and "https://" not in page.text
+    redoc = client.get("/redoc")
+    assert redoc.status_code == 200 and "https://" not in redoc.text
+    assert "/docs-assets/redoc.standalone.js" in redoc.text
+
+
+def test_best_gait_rows_give_module_ids_as_integers(client: TestClient) -> None:
+    from hormodular.evolve.service import BestOut
+
+    best = BestOut.model_validate(
+        {
+            "speed_cm_s": 9.1,
+            "generation": 3,
+            "frequency_hz": 1.0,
+            "configuration_id": 1,
+            "rows": [[31466, 40.5, -10.0, 0.0], [83523.0, 30.0, 0.0, 90.0]],
+            "gait_table": "",
+            "frequency_table": "",
+            "trajectory": None,
+        }
+    )
+    rows = json.loads(best.model_dump_json())["rows"]
+    assert rows == [[31466, 40.5, -10.0, 0.0], [83523, 30.0, 0.0, 90.0]]
+    assert all(type(row[0]) is int for row in rows)
+    schema = client.get("/openapi.json").json()["components"]["schemas"]["BestOut"]
+    assert schema["properties"]["rows"]["items"]["prefixItems"][0]["type"] == "integer"
