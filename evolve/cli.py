@@ -12,6 +12,7 @@ from typing import Any
 
 from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
+from hormodular.evolve.fitness import ENGINES
 from hormodular.modules import module_exists
 
 
@@ -105,7 +106,7 @@ def _add_budget(parser: argparse.ArgumentParser) -> None:
         dest="time_s",
         help="seconds per evaluation (30)",
     )
-    parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    parser.add_argument("--engine", choices=ENGINES, default="bullet")
 
 
 def _add_execution(parser: argparse.ArgumentParser) -> None:

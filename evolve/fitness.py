@@ -22,7 +22,7 @@ if TYPE_CHECKING:
 log = logging.getLogger("hormodular.evolve")
 
 #: Simulator engines an evolution may use.
-ENGINES: tuple[str, ...] = ("bullet", "planar")
+ENGINES: tuple[str, ...] = ("bullet", "planar", "mujoco")
 #: The servo of a run that names none (the thesis' Futaba S3003).
 DEFAULT_SERVO = "futaba3003s"
 
@@ -92,7 +92,7 @@ def simulate_individual(
         gait_table: parameters keyed by final module ID.
         frequency_hz: oscillator frequency of the configuration.
         time_s: simulated evaluation time.
-        engine: ``"bullet"`` or ``"planar"``.
+        engine: ``"bullet"``, ``"planar"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
         servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
     """

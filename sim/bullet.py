@@ -27,12 +27,10 @@ from pathlib import Path
 import numpy as np
 
 from hormodular.controller import RobotInterface
-from hormodular.sim.assembly import Assembly, assemble
+from hormodular.sim.assembly import Assembly
 from hormodular.sim.errors import SimError
-from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.recorder import SteppedEpisode
-from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
 from hormodular.sim.urdf import urdf_text, write_meshes
 
@@ -41,20 +39,24 @@ _LIBC = ctypes.CDLL(None)
 
 
 @contextmanager
-def quiet_stdout() -> Iterator[None]:
-    """Silence C-level writes to stdout (keeps ``--json`` output clean)."""
+def quiet_stdout(*, stderr: bool = False) -> Iterator[None]:
+    """Silence C-level writes to stdout (keeps ``--json`` output clean), and stderr too."""
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    fds = (1, 2) if stderr else (1,)
+    saved = [os.dup(fd) for fd in fds]
     try:
         with open(os.devnull, "wb") as null:
-            os.dup2(null.fileno(), 1)
+            for fd in fds:
+                os.dup2(null.fileno(), fd)
             try:
                 yield
             finally:
                 _LIBC.fflush(None)  # C stdio buffers flush into /dev/null, not later
     finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+        for fd, copy in zip(fds, saved, strict=True):
+            os.dup2(copy, fd)
+            os.close(copy)
 
 
 _URDF_DIR: tempfile.TemporaryDirectory[str] | None = None
@@ -76,9 +78,9 @@ def cached_urdf(assembly: Assembly, *, collision: str = "pieces", merged: bool =
 
 
 def import_pybullet():
-    """Import pybullet without its build banner on stdout."""
+    """Import pybullet without its build banner (this build writes it to stderr)."""
     if "pybullet" not in sys.modules:
-        with quiet_stdout():
+        with quiet_stdout(stderr=True):
             import pybullet  # noqa: F401
     return sys.modules["pybullet"]
 
@@ -155,17 +157,7 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         with_visuals: bool = False,
     ):
         pybullet = import_pybullet()
-        self.settings = (settings or SimSettings()).validated()
-        self.robot = robot
-        self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
-        geometry = self.assembly.geometry
-        self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel(
-            stall_torque_nm=geometry.stall_torque_nm,
-            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
-            p_gain=self.settings.servo_p_gain,
-            deadband_rad=math.radians(self.settings.servo_deadband_deg),
-        )
+        self._set_up(robot, servo, settings, pcb)
         self._p = pybullet
         with quiet_stdout():  # pybullet prints its build banner on connect
             self._client: int | None = pybullet.connect(pybullet.DIRECT)

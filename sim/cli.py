@@ -1,4 +1,4 @@
-"""Command line: ``hormodular urdf build`` and ``hormodular sim run|render|bench``."""
+"""Command line: ``hormodular urdf|mjcf build`` and ``hormodular sim run|render|bench``."""
 
 from __future__ import annotations
 
@@ -9,12 +9,13 @@ import math
 from pathlib import Path
 
 from hormodular import argtypes
+from hormodular.sim.episode import ENGINES as ENGINE_NAMES
 
 log = logging.getLogger("hormodular.sim")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``urdf`` and ``sim`` command groups."""
+    """Add the ``urdf``, ``mjcf`` and ``sim`` command groups."""
     urdf = subparsers.add_parser("urdf", help="simulation models (URDF) from the CAD modules")
     urdf_sub = urdf.add_subparsers(dest="urdf_command", metavar="COMMAND", required=True)
     build = urdf_sub.add_parser("build", help="write ROBOT.urdf and its meshes into --out")
@@ -24,6 +25,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     build.add_argument("--no-check", action="store_true", help="skip the validity checks")
     build.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
     build.set_defaults(func=_urdf_build)
+
+    mjcf = subparsers.add_parser("mjcf", help="MuJoCo models (MJCF) from the CAD modules")
+    mjcf_sub = mjcf.add_subparsers(dest="mjcf_command", metavar="COMMAND", required=True)
+    mjcf_build = mjcf_sub.add_parser("build", help="write ROBOT.xml and its meshes into --out")
+    mjcf_build.add_argument("robot", help="bundled robot name or robot file")
+    _add_servo_options(mjcf_build)
+    mjcf_build.add_argument("--out", type=Path, required=True, help="output folder")
+    mjcf_build.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    mjcf_build.set_defaults(func=_mjcf_build)
 
     sim = subparsers.add_parser("sim", help="simulate gaits and the hormone controller")
     sim_sub = sim.add_subparsers(dest="sim_command", metavar="COMMAND", required=True)
@@ -58,7 +68,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     bench = sim_sub.add_parser("bench", help="wall time and real-time factor of an episode")
     bench.add_argument("robot", help="bundled robot name or robot file")
-    bench.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    bench.add_argument("--engine", choices=ENGINE_NAMES, default="bullet")
     bench.add_argument(
         "--time", type=argtypes.sim_seconds, default=30.0, help="simulated seconds (30)"
     )
@@ -105,7 +115,7 @@ def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float
     parser.add_argument(
         "--seed", type=argtypes.seed, default=None, help="jitter the drop pose with this seed"
     )
-    parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
+    parser.add_argument("--engine", choices=ENGINE_NAMES, default="bullet")
     parser.add_argument(
         "--friction",
         type=argtypes.number(minimum=0),
@@ -199,6 +209,25 @@ def _urdf_build(args: argparse.Namespace) -> int:
         print(json.dumps({"robot": robot.name, "urdf": str(path), "checked": not args.no_check}))
     else:
         print(f"wrote {path}" + ("" if args.no_check else " (valid)"))
+    return 0
+
+
+def _mjcf_build(args: argparse.Namespace) -> int:
+    from hormodular.robots import load_robot
+    from hormodular.sim.errors import SimError
+    from hormodular.sim.mjcf import build_mjcf
+    from hormodular.sim.mujoco_engine import import_mujoco
+
+    robot = load_robot(args.robot)
+    path = build_mjcf(robot, _servo(args), args.out)
+    try:  # MuJoCo's own compiler reads the file back
+        import_mujoco().MjModel.from_xml_path(str(path))
+    except ValueError as error:
+        raise SimError(f"MuJoCo rejects the model: {error}", source=str(path)) from None
+    if args.json:
+        print(json.dumps({"robot": robot.name, "mjcf": str(path), "checked": True}))
+    else:
+        print(f"wrote {path} (MuJoCo compiles it)")
     return 0
 
 
@@ -315,7 +344,7 @@ def _sim_render(args: argparse.Namespace) -> int:
 def _sim_bench(args: argparse.Namespace) -> int:
     from hormodular.progress import heartbeat
     from hormodular.robots import load_robot
-    from hormodular.sim.benchmark import bench_bullet, bench_planar
+    from hormodular.sim.benchmark import bench_engine, bench_planar
 
     robot = load_robot(args.robot)
     servo = _servo(args)
@@ -323,8 +352,12 @@ def _sim_bench(args: argparse.Namespace) -> int:
         if args.engine == "planar":
             result = bench_planar(robot, time_s=args.time, servo=servo)
         else:
-            result = bench_bullet(
-                robot, time_s=args.time, servo=servo, fidelity=not args.no_fidelity
+            result = bench_engine(
+                robot,
+                engine=args.engine,
+                time_s=args.time,
+                servo=servo,
+                fidelity=not args.no_fidelity,
             )
     if args.json:
         print(json.dumps(_json_safe(result)))
