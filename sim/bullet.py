@@ -31,6 +31,7 @@ from hormodular.sim.assembly import Assembly, assemble
 from hormodular.sim.errors import SimError
 from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import merging_is_exact
+from hormodular.sim.perturb import World
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
@@ -141,6 +142,9 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         settings: physics settings (fast defaults).
         pcb: control board (default: the CAD's choice for the servo).
         with_visuals: load the print meshes too (needed only for rendering).
+        world: a perturbed world (``hormodular.sim.perturb``): its friction, deadband,
+            servo limits, gravity and mass scale are simulated here; latency,
+            calibration and IMU noise are the ``PerturbedInterface``'s job.
     """
 
     engine = "bullet"
@@ -153,18 +157,22 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         settings: SimSettings | None = None,
         pcb: object | None = None,
         with_visuals: bool = False,
+        world: World | None = None,
     ):
         pybullet = import_pybullet()
-        self.settings = (settings or SimSettings()).validated()
+        self.world = (world or World()).validated()
+        self.settings = self.world.applied_settings(settings or SimSettings()).validated()
         self.robot = robot
         self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
         geometry = self.assembly.geometry
         self.joint_count = len(self.assembly.modules)
-        self.servo = ServoModel(
-            stall_torque_nm=geometry.stall_torque_nm,
-            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
-            p_gain=self.settings.servo_p_gain,
-            deadband_rad=math.radians(self.settings.servo_deadband_deg),
+        self.servo = self.world.applied_servo(
+            ServoModel(
+                stall_torque_nm=geometry.stall_torque_nm,
+                no_load_speed_rad_s=geometry.no_load_speed_rad_s,
+                p_gain=self.settings.servo_p_gain,
+                deadband_rad=math.radians(self.settings.servo_deadband_deg),
+            )
         )
         self._p = pybullet
         with quiet_stdout():  # pybullet prints its build banner on connect
@@ -192,6 +200,7 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         """Empty world, ground, robot dropped and settled with joints at 0."""
         p, cid, s = self._p, self._client, self.settings
         self._ground = empty_world(p, cid, s)
+        p.setGravity(*self.world.gravity_m_s2(), physicsClientId=cid)
         flags = (
             p.URDF_USE_INERTIA_FROM_FILE
             | p.URDF_USE_SELF_COLLISION
@@ -216,6 +225,8 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         self._joint_ids = self._find_joints()
         links = list(range(p.getNumJoints(self._body, physicsClientId=cid)))
         self._links = links
+        if self.world.mass_scale != 1.0:
+            self._scale_masses(self.world.mass_scale)
         self._masses = np.array(
             [p.getDynamicsInfo(self._body, i, physicsClientId=cid)[0] for i in [-1, *links]]
         )
@@ -225,6 +236,19 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         self._set_speed_limits()
         self._apply_targets([0.0] * self.joint_count)
         self._step(round(s.settle_s / s.time_step_s))
+
+    def _scale_masses(self, scale: float) -> None:
+        """Every body's mass and inertia times ``scale`` (a world's mass error)."""
+        p, cid = self._p, self._client
+        for i in [-1, *self._links]:
+            info = p.getDynamicsInfo(self._body, i, physicsClientId=cid)
+            p.changeDynamics(
+                self._body,
+                i,
+                mass=info[0] * scale,
+                localInertiaDiagonal=[v * scale for v in info[2]],
+                physicsClientId=cid,
+            )
 
     def _find_joints(self) -> list[int]:
         p, cid = self._p, self._client

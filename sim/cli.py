@@ -59,10 +59,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.set_defaults(func=_sim_bench)
 
     from hormodular.sim.reconfigure_cli import register_beyond
+    from hormodular.sim.robustness_cli import register_robustness
     from hormodular.sim.viewer_cli import register_view
 
     register_beyond(sim_sub)
     register_view(sim_sub, _add_episode_options)
+    register_robustness(sim_sub, _add_episode_options)
 
 
 def _add_servo_options(parser: argparse.ArgumentParser) -> None:

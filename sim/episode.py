@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hormodular.sim.errors import SimError
+from hormodular.sim.perturb import PerturbedInterface, World
 from hormodular.sim.recording import Recording, RecordingRobot
 from hormodular.sim.settings import SimSettings
 
@@ -71,12 +72,17 @@ def simulated_robot(
     servo: object = "futaba3003s",
     settings: SimSettings | None = None,
     with_visuals: bool = False,
+    world: World | None = None,
 ):
-    """A new simulated robot on ``engine`` (``"bullet"`` or ``"planar"``)."""
+    """A new simulated robot on ``engine`` (``"bullet"`` or ``"planar"``) in ``world``."""
     if engine == "bullet":
         from hormodular.sim.bullet import SimulatedRobot
 
-        return SimulatedRobot(robot, servo=servo, settings=settings, with_visuals=with_visuals)
+        return SimulatedRobot(
+            robot, servo=servo, settings=settings, with_visuals=with_visuals, world=world
+        )
+    if world is not None and world != World():
+        raise SimError(f"engine {engine!r} cannot simulate perturbed worlds", field="engine")
     if engine == "planar":
         from hormodular.sim.planar import PlanarRobot
 
@@ -85,13 +91,18 @@ def simulated_robot(
 
 
 def cached_simulated_robot(
-    robot: object, *, engine: str, servo: object, settings: SimSettings | None
+    robot: object,
+    *,
+    engine: str,
+    servo: object,
+    settings: SimSettings | None,
+    world: World | None = None,
 ):
     """A simulated robot reused across calls with the same inputs (small LRU)."""
-    key = repr((engine, robot, servo, settings))
+    key = repr((engine, robot, servo, settings, world))
     sim = _SIMULATORS.pop(key, None)
     if sim is None:
-        sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
+        sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings, world=world)
         while len(_SIMULATORS) >= _CACHE_SIZE:
             _, old = _SIMULATORS.popitem(last=False)
             old.close()  # type: ignore[attr-defined]
@@ -111,6 +122,7 @@ def evaluate_gait(
     settings: SimSettings | None = None,
     protocol: str = "general",
     record_fps: float | None = None,
+    world: World | None = None,
 ) -> Episode:
     """Simulate ``robot`` walking with the gait in ``gait_table`` for ``time_s`` seconds.
 
@@ -130,6 +142,8 @@ def evaluate_gait(
             (``gait_table`` looked up by the thesis' final IDs).
         record_fps: also record the episode at this rate (``Episode.recording``), for
             the 3-D viewer; any engine.
+        world: simulate this perturbed world (``hormodular.sim.perturb``; PyBullet
+            only); the hormone controller then reads the (noisy) IMU orientations.
 
     Returns:
         The :class:`Episode`; ``failed=True`` (speed NaN) when the physics exploded.
@@ -144,7 +158,7 @@ def evaluate_gait(
             field="controller",
         )
     _check_time(time_s)
-    sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings)
+    sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings, world=world)
     if controller == "open-loop":
         from hormodular.controller import oscillators_for, run_open_loop
 
@@ -160,9 +174,9 @@ def evaluate_gait(
         tables = hormone_tables(robot, gait_table, frequency_hz, protocol=protocol)
 
         def drive(interface) -> tuple[dict[int, int] | None, int | None]:
-            return _run_hormone(robot, interface, *tables, time_s, protocol)
+            return _run_hormone(robot, interface, *tables, time_s, protocol, world is not None)
 
-    return _episode(sim, drive, record_fps)
+    return _episode(sim, drive, record_fps, world)
 
 
 def evaluate_oscillators(
@@ -174,6 +188,7 @@ def evaluate_oscillators(
     servo: object = "futaba3003s",
     settings: SimSettings | None = None,
     record_fps: float | None = None,
+    world: World | None = None,
 ) -> Episode:
     """Like :func:`evaluate_gait`, open loop, with one given oscillator per module.
 
@@ -183,13 +198,13 @@ def evaluate_oscillators(
     from hormodular.controller import run_open_loop
 
     _check_time(time_s)
-    sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings)
+    sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings, world=world)
 
     def drive(interface) -> tuple[None, None]:
         run_open_loop(interface, list(oscillators), time_s)
         return None, None
 
-    return _episode(sim, drive, record_fps)
+    return _episode(sim, drive, record_fps, world)
 
 
 def _check_time(time_s: float) -> None:
@@ -201,10 +216,12 @@ def _episode(
     sim: object,
     drive: Callable[[object], tuple[dict[int, int] | None, int | None]],
     record_fps: float | None = None,
+    world: World | None = None,
 ):
     """Reset ``sim``, run ``drive(interface)`` and measure; physics failures become ``failed``.
 
-    With ``record_fps`` the interface is a :class:`RecordingRobot` around ``sim``.
+    With ``record_fps`` the interface is a :class:`RecordingRobot` around ``sim``; with
+    ``world`` a :class:`PerturbedInterface` around that.
     """
     recorder = None
     if record_fps is not None:
@@ -219,7 +236,10 @@ def _episode(
     configuration_id: int | None = None
     failed = False
     try:
-        ids, configuration_id = drive(sim if recorder is None else recorder)
+        interface = sim if recorder is None else recorder
+        if world is not None:
+            interface = PerturbedInterface(interface, world)
+        ids, configuration_id = drive(interface)
         distance = float(sim.travelled_distance())  # type: ignore[attr-defined]
     except Exception as error:  # engine errors (pybullet.error, NaN maths) are failures
         if _is_bad_input(error):
@@ -252,10 +272,12 @@ def _finished(recorder: RecordingRobot, sim: object) -> Recording:
     )
 
 
-def _run_hormone(robot, sim, tables, frequencies, time_s, protocol):
+def _run_hormone(robot, sim, tables, frequencies, time_s, protocol, use_imu=False):
     from hormodular.controller import ModularRobot
 
-    run = ModularRobot(robot, sim, tables, frequencies, protocol=protocol).run(time_s)
+    run = ModularRobot(robot, sim, tables, frequencies, protocol=protocol, use_imu=use_imu).run(
+        time_s
+    )
     ids = {int(k): int(v) for k, v in dict(run.ids).items()} if run.ids is not None else None
     return ids, run.configuration_id
 
