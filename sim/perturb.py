@@ -20,6 +20,7 @@ How an engine applies a world (the contract a new engine follows):
 from __future__ import annotations
 
 import math
+import warnings
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -217,7 +218,7 @@ class PerturbationModel:
 
 def _one_factor(name: str, value: float, module_count: int) -> World:
     if name == "calibration_offset_deg":
-        return World(calibration_offsets_deg=(value,) * module_count)
+        return World(calibration_offsets_deg=(value,) * module_count) if value else World()
     return World(**{name: value})
 
 
@@ -308,6 +309,8 @@ class PerturbedInterface(RobotInterface):
             error = Rotation.from_rotvec(
                 self._rng.normal(0.0, math.radians(self.world.imu_noise_deg), 3)
             )
-            y, p, r = (rotation * error).as_euler("XYZ", degrees=True)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)  # scipy's gimbal-lock notice
+                y, p, r = (rotation * error).as_euler("XYZ", degrees=True)
             noisy.append((float(r) % 360.0, float(p) % 360.0, float(y) % 360.0))
         return noisy

@@ -1,4 +1,4 @@
-"""The commands shown in docs/sim.md, performance.md and viewer.md run and print what they show."""
+"""The commands in docs/sim.md, performance.md, viewer.md and robustness.md run as shown."""
 
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ def _comparable(line: str) -> str:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("page", ["sim.md", "performance.md", "viewer.md"])
+@pytest.mark.parametrize("page", ["sim.md", "performance.md", "viewer.md", "robustness.md"])
 def test_documented_commands_run_and_print_what_the_page_shows(page, tmp_path, monkeypatch, capsys):
     commands = _console_commands(page)
     assert commands, f"no commands found in {page}"

@@ -77,3 +77,13 @@ def test_bad_input_exits_2_naming_the_option(capsys, extra, field):
     assert main([*ARGV, *extra]) == 2
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_the_hormone_controller_reads_a_noisy_imu_and_gets_its_sweep(capsys):
+    argv = ["sim", "robustness", "Kusanagi-2", "--controller", "hormone", "--time", "0.5"]
+    report, _ = _report(capsys, [*argv, "--samples", "1", "--json"])
+    assert set(report["sensitivity"]) == FACTORS | {"imu_noise_deg"}
+    assert report["samples"][0]["factors"]["imu_noise_deg"] > 0
+    assert report["sensitivity"]["imu_noise_deg"]["0"] == report["nominal_cm_s"]
+    assert report["nominal_cm_s"] > 0
