@@ -29,6 +29,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from hormodular.controller import RobotInterface
+from hormodular.controller.interface import check_joint_targets
 from hormodular.sim.errors import SimError
 from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
@@ -260,9 +261,8 @@ class PerturbedInterface(RobotInterface):
 
     def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
         """Queue the targets (degrees) for ``latency_s`` from now, calibration-shifted."""
-        shifted = [float(a) + o for a, o in zip(angles_deg, self._offsets, strict=False)]
-        if len(angles_deg) != self.joint_count:
-            shifted = list(angles_deg)  # let the engine raise its own length error
+        targets = check_joint_targets(angles_deg, self.joint_count)  # raises now, not late
+        shifted = [a + o for a, o in zip(targets, self._offsets, strict=True)]
         if self.world.latency_s <= 0:
             self.inner.set_joint_angles(shifted)
             return

@@ -215,3 +215,21 @@ def test_imu_noise_turns_each_reading_by_the_documented_spread():
             Still(), World(imu_noise_deg=sigma, noise_seed=3)
         ).module_orientations()
     )
+
+
+@pytest.mark.slow
+def test_a_perturbed_robot_keeps_the_robot_interface_contract():
+    from hormodular.controller.interface_contract import check_robot_interface
+
+    made: list[SimulatedRobot] = []
+
+    def factory() -> PerturbedInterface:
+        made.append(_sim())
+        world = World(latency_s=0.02, calibration_offsets_deg=(1.0, -1.0), imu_noise_deg=1.0)
+        return PerturbedInterface(made[-1], world)
+
+    try:
+        check_robot_interface(factory, reach_tolerance_deg=3.0)
+    finally:
+        for sim in made:
+            sim.close()
