@@ -55,9 +55,9 @@ def builtin_servos() -> list[str]:
 def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
     """Printed-part masses and screw count of ``servo``'s module.
 
-    Reads ``parts_json`` when given and present; otherwise builds the parts with
-    ``hormodular.cad`` into a temporary folder. The upper half is the heaviest horn
-    variant (the BOM prices the dearest one).
+    ``servo`` is a built-in servo name or a servo file. Reads ``parts_json`` when given
+    and present; otherwise builds the parts with ``hormodular.cad`` into a temporary
+    folder. The upper half is the heaviest horn variant (the BOM prices the dearest one).
     """
     if parts_json is not None and parts_json.is_file():
         try:
@@ -68,11 +68,24 @@ def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
     else:
         data = _build_parts(servo)
         source = f"hormodular.cad build of {servo}"
-    return cad_facts_from_parts(data, servo=servo, source=source)
+    name = servo_name(servo)
+    return cad_facts_from_parts(data, servo=name, source=source, servo_source=servo)
 
 
-def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) -> CadFacts:
-    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema)."""
+def servo_name(servo: str) -> str:
+    """The name of a built-in servo or of the servo a servo file describes."""
+    if servo in builtin_servos():
+        return servo
+    return str(_api("hormodular.cad", "load_servo")(servo).name)
+
+
+def cad_facts_from_parts(
+    data: Mapping[str, Any], *, servo: str, source: str, servo_source: str | None = None
+) -> CadFacts:
+    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema).
+
+    ``servo_source`` is where the servo is described (its name or file; default ``servo``).
+    """
     if data.get("servo") not in (None, servo):
         raise BomError(
             f"parts.json is for servo {data.get('servo')!r}, not {servo!r}", source=source
@@ -94,7 +107,7 @@ def cad_facts_from_parts(data: Mapping[str, Any], *, servo: str, source: str) ->
     if "lower" not in halves or not uppers:
         raise BomError("parts.json needs a lower and an upper part", source=source, field="parts")
     upper = max(uppers, key=lambda p: (p.mass_g, p.name))
-    screw_count = _screw_count(data, servo, source)
+    screw_count = _screw_count(data, servo_source or servo, source)
     density, solid_fraction = _material(data, source)
     return CadFacts(
         servo=servo,
@@ -165,11 +178,14 @@ def plan_parts_facts(cad: CadFacts, parts: Any, *, source: str) -> CadFacts:
     )
 
 
-def sliced_facts(cad: CadFacts) -> CadFacts:
+def sliced_facts(cad: CadFacts, servo_source: str | None = None) -> CadFacts:
     """``cad`` weighed by slicing the lower and default upper half with PrusaSlicer now;
-    ``cad`` unchanged (CAD estimate) when PrusaSlicer is not installed."""
+    ``cad`` unchanged (CAD estimate) when PrusaSlicer is not installed.
+
+    ``servo_source`` is the servo's name or file (default: ``cad.servo``, a built-in name).
+    """
     slicer_error = _api("hormodular.cad", "SlicerError")
-    servo = _api("hormodular.cad", "load_servo")(cad.servo)
+    servo = _api("hormodular.cad", "load_servo")(servo_source or cad.servo)
     pcb = _api("hormodular.cad", "load_pcb")(servo.default_pcb)
     try:
         parts = _api("hormodular.cad.printplan", "slice_module_parts")(servo, pcb)
@@ -313,6 +329,29 @@ def pcb_board_parts(rows: list[Any], catalog: Catalog) -> tuple[Part, ...]:
         part = item_part(item, strips, catalog=catalog, pricing="catalog")
         parts.append(replace(part, basis=f"{part.basis}; {pins} header pins cut from strips"))
     return tuple(parts)
+
+
+#: The board of pcb/project (the SkyMegaSMD-style control board) is this CAD outline.
+CONTROL_BOARD_OUTLINE = "skymega"
+
+
+def board_placement(servo: str) -> str:
+    """Which board a robot of ``servo`` modules carries and where it sits, in words."""
+    servo_spec = _api("hormodular.cad", "load_servo")(servo)
+    outline = _api("hormodular.cad", "load_pcb")(servo_spec.default_pcb)
+    main = _api("hormodular.cad", "load_pcb")(CONTROL_BOARD_OUTLINE)
+    board = (
+        f"the control board priced here is the SkyMegaSMD-style board of pcb/project "
+        f"({main.side_mm:g} x {main.side_mm:g} mm)"
+    )
+    if outline.name == main.name:
+        return f"{board}; it screws onto the base of a {servo_spec.name} module"
+    return (
+        f"{board}; {servo_spec.name} modules are built around the {outline.side_mm:g} mm "
+        f"{outline.name} outline, which has no PCB of its own and is too small for the "
+        "control board: the boards ride outside the modules (on top of a module or on a "
+        "tether), wired to the servos"
+    )
 
 
 def _api(module: str, name: str) -> Any:

@@ -22,7 +22,9 @@ if TYPE_CHECKING:
 log = logging.getLogger("hormodular.evolve")
 
 #: Simulator engines an evolution may use.
-ENGINES: tuple[str, ...] = ("bullet", "planar")
+ENGINES: tuple[str, ...] = ("bullet", "planar", "mujoco")
+#: The servo of a run that names none (the thesis' Futaba S3003).
+DEFAULT_SERVO = "futaba3003s"
 
 
 @dataclass(frozen=True)
@@ -39,6 +41,26 @@ class EvaluationTask:
     frequency_hz: float
     time_s: float
     engine: str
+    servo: str = DEFAULT_SERVO
+    pcb: str | None = None
+
+
+@functools.lru_cache(maxsize=16)
+def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> object:
+    """The ``hormodular.cad.Servo`` of a run: a built-in name or a servo file, and its board.
+
+    ``pcb`` (a built-in board name or a board file) replaces the servo's ``default_pcb``,
+    so every module geometry of the run is built around it.
+    """
+    import dataclasses
+
+    from hormodular.cad import load_pcb, load_servo
+
+    loaded = load_servo(servo)
+    if pcb is None:
+        return loaded
+    load_pcb(pcb)  # a bad board is named here, not in the middle of a simulation
+    return dataclasses.replace(loaded, default_pcb=pcb)
 
 
 @functools.lru_cache(maxsize=16)
@@ -56,6 +78,8 @@ def simulate_individual(
     engine: str,
     *,
     record_fps: float | None = None,
+    servo: str = DEFAULT_SERVO,
+    pcb: str | None = None,
 ) -> Episode:
     """Simulate one open-loop episode of ``gait_table``.
 
@@ -68,8 +92,9 @@ def simulate_individual(
         gait_table: parameters keyed by final module ID.
         frequency_hz: oscillator frequency of the configuration.
         time_s: simulated evaluation time.
-        engine: ``"bullet"`` or ``"planar"``.
+        engine: ``"bullet"``, ``"planar"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
+        servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
     """
     from hormodular.sim import evaluate_gait
 
@@ -82,11 +107,19 @@ def simulate_individual(
         engine=engine,
         controller="open-loop",
         record_fps=record_fps,
+        servo=load_run_servo(servo, pcb),
     )
 
 
 def evaluate_individual(
-    robot: str | Robot, gait_table: GaitTable, frequency_hz: float, time_s: float, engine: str
+    robot: str | Robot,
+    gait_table: GaitTable,
+    frequency_hz: float,
+    time_s: float,
+    engine: str,
+    *,
+    servo: str = DEFAULT_SERVO,
+    pcb: str | None = None,
 ) -> float:
     """Average speed in cm/s of ``robot`` walking ``gait_table`` open loop for ``time_s``.
 
@@ -95,7 +128,14 @@ def evaluate_individual(
     :func:`simulate_individual`). A simulation that fails (explodes, NaN) returns ``nan``,
     which every optimiser treats as the worst fitness.
     """
-    episode = simulate_individual(robot, gait_table, frequency_hz, time_s, engine)
+    episode = simulate_individual(
+        robot, gait_table, frequency_hz, time_s, engine, servo=servo, pcb=pcb
+    )
+    return _scored(episode, robot, frequency_hz)
+
+
+def _scored(episode: Episode, robot: object, frequency_hz: float) -> float:
+    """The episode's speed in cm/s, or ``nan`` (logged) when its simulation failed."""
     speed = float(episode.speed_cm_s)
     if episode.failed or not math.isfinite(speed):
         log.warning("simulation of %s failed (%s Hz); scored as worst", robot, frequency_hz)
@@ -103,13 +143,9 @@ def evaluate_individual(
     return speed
 
 
-def evaluate_task(task: EvaluationTask) -> float:
-    """Worker entry point: decode ``task`` and return :func:`evaluate_individual`.
-
-    An unexpected exception inside the simulator is logged and scored as a failed evaluation
-    (``nan``) so one bad individual cannot stop a run; bad input (a
-    :class:`~hormodular.errors.HormodularError`) and a missing simulator still propagate.
-    """
+def simulate_task(task: EvaluationTask, *, record_fps: float | None = None) -> Episode:
+    """Simulate the episode of ``task``: its gait rows on its robot, servo and board
+    (recorded for the 3-D viewer at ``record_fps`` when given)."""
     from hormodular.controller import GaitParameters, GaitTable
 
     table = GaitTable(
@@ -118,8 +154,27 @@ def evaluate_task(task: EvaluationTask) -> float:
             for module_id, a, o, p in task.rows
         }
     )
+    return simulate_individual(
+        task.robot,
+        table,
+        task.frequency_hz,
+        task.time_s,
+        task.engine,
+        record_fps=record_fps,
+        servo=task.servo,
+        pcb=task.pcb,
+    )
+
+
+def evaluate_task(task: EvaluationTask) -> float:
+    """Worker entry point: :func:`simulate_task` scored as :func:`evaluate_individual` does.
+
+    An unexpected exception inside the simulator is logged and scored as a failed evaluation
+    (``nan``) so one bad individual cannot stop a run; bad input (a
+    :class:`~hormodular.errors.HormodularError`) and a missing simulator still propagate.
+    """
     try:
-        return evaluate_individual(task.robot, table, task.frequency_hz, task.time_s, task.engine)
+        return _scored(simulate_task(task), task.robot, task.frequency_hz)
     except (HormodularError, ImportError):
         raise
     except Exception:

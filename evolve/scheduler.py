@@ -26,7 +26,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from hormodular.errors import HormodularError
-from hormodular.evolve.executor import Executor, default_workers
+from hormodular.evolve.executor import Executor, default_workers, exit_with_parent
 from hormodular.evolve.fitness import EvaluationTask, evaluate_task
 from hormodular.evolve.runner import Evolution, RunSpec
 from hormodular.evolve.store import (
@@ -64,7 +64,8 @@ WORKER_NICENESS = 10
 
 
 def _prepare_worker() -> None:
-    """Worker initialiser: give the CPU to the service process first, import the simulator."""
+    """Worker initialiser: die with the service, give it the CPU first, import the simulator."""
+    exit_with_parent()
     try:
         os.nice(WORKER_NICENESS)
     except OSError:  # pragma: no cover - not permitted on this system
@@ -260,20 +261,10 @@ def best_trajectory(task: EvaluationTask) -> dict[str, Any]:
         kinematic tree (``hormodular.sim.viewer.viewer_tree``) and the episode recorded at
         :data:`REPLAY_FPS` (the ``sim run --record`` document).
     """
-    from hormodular.controller import GaitParameters, GaitTable
-    from hormodular.evolve.fitness import _load_robot, simulate_individual
+    from hormodular.evolve.fitness import _load_robot, load_run_servo, simulate_task
     from hormodular.sim.viewer import viewer_tree
 
-    table = GaitTable(
-        entries={
-            module_id: GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p)
-            for module_id, a, o, p in task.rows
-        }
-    )
-    robot = _load_robot(task.robot)
-    episode = simulate_individual(
-        robot, table, task.frequency_hz, task.time_s, task.engine, record_fps=REPLAY_FPS
-    )
+    episode = simulate_task(task, record_fps=REPLAY_FPS)
     path = np.asarray(episode.trajectory, dtype=float).reshape(-1, 4)
     if len(path) > TRAJECTORY_POINTS:
         keep = np.unique(np.linspace(0, len(path) - 1, TRAJECTORY_POINTS).round().astype(int))
@@ -281,7 +272,8 @@ def best_trajectory(task: EvaluationTask) -> dict[str, Any]:
     trajectory = [[round(float(v), 5) for v in row] for row in path if np.all(np.isfinite(row))]
     replay = None
     if episode.recording is not None and not episode.failed:
-        replay = {"tree": viewer_tree(robot), "recording": episode.recording.to_json()}
+        tree = viewer_tree(_load_robot(task.robot), load_run_servo(task.servo, task.pcb))
+        replay = {"tree": tree, "recording": episode.recording.to_json()}
     return {"trajectory": trajectory, "replay": replay}
 
 
@@ -406,6 +398,16 @@ class Scheduler:
                 log.exception("heartbeat failed")
 
     def _execute(self, record: RunRecord, interrupt: threading.Event) -> None:
+        spec = record.spec
+        log.info(
+            "run %s started: %s, %s, population %s, %s generations, %s s per evaluation",
+            record.id,
+            spec.get("robot"),
+            spec.get("optimizer"),
+            spec.get("population"),
+            spec.get("generations"),
+            spec.get("time_s"),
+        )
         try:
             status, error = self._drive(record, interrupt)
             if status is None:
@@ -413,7 +415,7 @@ class Scheduler:
                 log.info("run %s interrupted; it resumes from its last generation", record.id)
             else:
                 self.store.finish(record.id, self.owner, status, error=error)
-                log.info("run %s %s", record.id, status)
+                log.info("run %s %s%s", record.id, status, f": {error}" if error else "")
         except Exception:
             log.exception("run %s: cannot record its end", record.id)
         finally:
@@ -460,6 +462,13 @@ class Scheduler:
                 if not committed:
                     log.warning("run %s was taken over by another service process", record.id)
                     return None, None
+                log.info(
+                    "run %s: generation %d of %d, best %s cm/s",
+                    record.id,
+                    generation.generation,
+                    evolution.spec.generations,
+                    "-" if generation.best_cm_s is None else f"{generation.best_cm_s:.2f}",
+                )
             return DONE, None
         except RunInterrupted:
             if self._cancelled(record.id):

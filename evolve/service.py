@@ -25,6 +25,7 @@ from fastapi.responses import FileResponse, PlainTextResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
+from fastapi_offline import FastAPIOffline
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from starlette.concurrency import run_in_threadpool
 
@@ -96,7 +97,7 @@ class RunRequest(BaseModel):
     generations: int = Field(16, ge=1)
     time_s: float = Field(30.0, gt=0)
     seed: int = Field(1, ge=0, lt=2**32)
-    engine: Literal["bullet", "planar"] = "bullet"
+    engine: Literal["bullet", "planar", "mujoco"] = "bullet"
     bounds: BoundsIn | None = None
 
 
@@ -148,13 +149,16 @@ class GenerationOut(BaseModel):
 
 
 class BestOut(BaseModel):
-    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``."""
+    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``.
+
+    A row's module ID is an integer (as in the gait table), the parameters are numbers.
+    """
 
     speed_cm_s: float
     generation: int
     frequency_hz: float
     configuration_id: int | None
-    rows: list[list[float]]
+    rows: list[tuple[int, float, float, float]]
     gait_table: str
     frequency_table: str
     trajectory: list[list[float]] | None
@@ -239,12 +243,15 @@ def create_app(
             await run_in_threadpool(executor.close)
             store.close()
 
-    app = FastAPI(
+    # FastAPI's own /docs and /redoc load Swagger UI and ReDoc from a CDN (blank offline);
+    # fastapi-offline serves the same pages with the assets it ships, under /docs-assets.
+    app = FastAPIOffline(
         title="hormodular evolve service",
         summary="Persistent, resumable gait-evolution runs",
         version="1",
         lifespan=lifespan,
         max_body_size=settings.max_upload_bytes + 64 * 1024,
+        static_url="/docs-assets",
     )
     app.include_router(_api_router())
     # Before /static, which would otherwise take /static/viewer/... too.

@@ -1,4 +1,4 @@
-"""Command line: ``hormodular urdf build`` and ``hormodular sim run|render|bench``."""
+"""Command line: ``hormodular urdf|mjcf build`` and ``hormodular sim run|render|bench``."""
 
 from __future__ import annotations
 
@@ -8,11 +8,14 @@ import logging
 import math
 from pathlib import Path
 
+from hormodular import argtypes
+from hormodular.sim.episode import ENGINES as ENGINE_NAMES
+
 log = logging.getLogger("hormodular.sim")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``urdf`` and ``sim`` command groups."""
+    """Add the ``urdf``, ``mjcf`` and ``sim`` command groups."""
     urdf = subparsers.add_parser("urdf", help="simulation models (URDF) from the CAD modules")
     urdf_sub = urdf.add_subparsers(dest="urdf_command", metavar="COMMAND", required=True)
     build = urdf_sub.add_parser("build", help="write ROBOT.urdf and its meshes into --out")
@@ -22,6 +25,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     build.add_argument("--no-check", action="store_true", help="skip the validity checks")
     build.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
     build.set_defaults(func=_urdf_build)
+
+    mjcf = subparsers.add_parser("mjcf", help="MuJoCo models (MJCF) from the CAD modules")
+    mjcf_sub = mjcf.add_subparsers(dest="mjcf_command", metavar="COMMAND", required=True)
+    mjcf_build = mjcf_sub.add_parser("build", help="write ROBOT.xml and its meshes into --out")
+    mjcf_build.add_argument("robot", help="bundled robot name or robot file")
+    _add_servo_options(mjcf_build)
+    mjcf_build.add_argument("--out", type=Path, required=True, help="output folder")
+    mjcf_build.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    mjcf_build.set_defaults(func=_mjcf_build)
 
     sim = subparsers.add_parser("sim", help="simulate gaits and the hormone controller")
     sim_sub = sim.add_subparsers(dest="sim_command", metavar="COMMAND", required=True)
@@ -41,9 +53,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_episode_options(render, default_time=8.0)
     render.add_argument("--out", type=Path, required=True, help=".gif or .png (filmstrip)")
     render.add_argument("--plot", type=Path, help="also draw the trajectory into this PNG")
-    render.add_argument("--fps", type=float, default=6.0, help="GIF frames per second")
-    render.add_argument("--width", type=int, default=320)
-    render.add_argument("--height", type=int, default=240)
+    render.add_argument(
+        "--fps",
+        type=argtypes.number(positive=True, maximum=100),
+        default=6.0,
+        help="GIF frames per second",
+    )
+    render.add_argument("--width", type=argtypes.pixels, default=320, help="px (320)")
+    render.add_argument("--height", type=argtypes.pixels, default=240, help="px (240)")
     from hormodular.controller.cli import add_protocol_options
 
     add_protocol_options(render)
@@ -51,8 +68,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     bench = sim_sub.add_parser("bench", help="wall time and real-time factor of an episode")
     bench.add_argument("robot", help="bundled robot name or robot file")
-    bench.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
-    bench.add_argument("--time", type=float, default=30.0, help="simulated seconds (30)")
+    bench.add_argument("--engine", choices=ENGINE_NAMES, default="bullet")
+    bench.add_argument(
+        "--time", type=argtypes.sim_seconds, default=30.0, help="simulated seconds (30)"
+    )
     bench.add_argument("--no-fidelity", action="store_true", help="skip the fidelity check")
     _add_servo_options(bench)
     bench.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -71,6 +90,9 @@ def _add_servo_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--servo", default="futaba3003s", help="built-in servo (futaba3003s)")
     group.add_argument("--servo-file", type=Path, help="servo description file")
+    board = parser.add_mutually_exclusive_group()
+    board.add_argument("--pcb", help="built-in board (default: the servo's default_pcb)")
+    board.add_argument("--pcb-file", type=Path, help="board description file")
 
 
 def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float = 30.0) -> None:
@@ -89,20 +111,39 @@ def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float
         default="open-loop",
         help="open-loop oscillators (default) or the hormone controller",
     )
-    parser.add_argument("--time", type=float, default=default_time, help="simulated seconds")
     parser.add_argument(
-        "--seed", type=int, default=None, help="jitter the drop pose with this seed"
+        "--time", type=argtypes.sim_seconds, default=default_time, help="simulated seconds"
     )
-    parser.add_argument("--engine", choices=("bullet", "planar"), default="bullet")
-    parser.add_argument("--friction", type=float, default=None, help="ground friction coefficient")
+    parser.add_argument(
+        "--seed", type=argtypes.seed, default=None, help="jitter the drop pose with this seed"
+    )
+    parser.add_argument("--engine", choices=ENGINE_NAMES, default="bullet")
+    parser.add_argument(
+        "--friction",
+        type=argtypes.number(minimum=0),
+        default=None,
+        help="ground friction coefficient",
+    )
     _add_servo_options(parser)
 
 
 # ------------------------------------------------------------------ helpers
 def _servo(args: argparse.Namespace) -> object:
-    from hormodular.cad import load_servo
+    """The servo of the options, its ``default_pcb`` set to ``--pcb``/``--pcb-file`` if given.
 
-    return load_servo(args.servo_file if args.servo_file else args.servo)
+    The board travels with the servo, so every module geometry (URDF, simulation,
+    episode workers) is built around it.
+    """
+    import dataclasses
+
+    from hormodular.cad import load_pcb, load_servo
+
+    servo = load_servo(args.servo_file if args.servo_file else args.servo)
+    board = args.pcb_file.resolve() if args.pcb_file else args.pcb
+    if board is None:
+        return servo
+    load_pcb(board)  # a bad board is named now, not inside a worker
+    return dataclasses.replace(servo, default_pcb=str(board))
 
 
 def _episode_inputs(args: argparse.Namespace):
@@ -170,6 +211,25 @@ def _urdf_build(args: argparse.Namespace) -> int:
         print(json.dumps({"robot": robot.name, "urdf": str(path), "checked": not args.no_check}))
     else:
         print(f"wrote {path}" + ("" if args.no_check else " (valid)"))
+    return 0
+
+
+def _mjcf_build(args: argparse.Namespace) -> int:
+    from hormodular.robots import load_robot
+    from hormodular.sim.errors import SimError
+    from hormodular.sim.mjcf import build_mjcf
+    from hormodular.sim.mujoco_engine import import_mujoco
+
+    robot = load_robot(args.robot)
+    path = build_mjcf(robot, _servo(args), args.out)
+    try:  # MuJoCo's own compiler reads the file back
+        import_mujoco().MjModel.from_xml_path(str(path))
+    except ValueError as error:
+        raise SimError(f"MuJoCo rejects the model: {error}", source=str(path)) from None
+    if args.json:
+        print(json.dumps({"robot": robot.name, "mjcf": str(path), "checked": True}))
+    else:
+        print(f"wrote {path} (MuJoCo compiles it)")
     return 0
 
 
@@ -243,6 +303,7 @@ def _sim_run(args: argparse.Namespace) -> int:
 
 
 def _sim_render(args: argparse.Namespace) -> int:
+    from hormodular.controller.cli import check_role_tables
     from hormodular.controller.role_table import load_role_tables
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import wave_oscillators
@@ -255,6 +316,8 @@ def _sim_render(args: argparse.Namespace) -> int:
         )
     protocol = hormone_protocol(args)
     robot, gait_table, frequency, settings, servo, wave = _episode_inputs(args)
+    role_tables = load_role_tables(args.role_table)
+    check_role_tables(robot, role_tables, args.role_table)
     if args.controller == "hormone" and protocol == "general" and not (args.gait or args.wave):
         gait_table = None  # the role tables only, as sim run
     episode = render_episode(
@@ -271,7 +334,7 @@ def _sim_render(args: argparse.Namespace) -> int:
         size=(args.width, args.height),
         oscillators=wave_oscillators(robot, *wave, frequency) if wave else None,
         protocol=protocol,
-        role_tables=load_role_tables(args.role_table),
+        role_tables=role_tables,
     )
     print(f"wrote {args.out} ({episode.distance_m:.3f} m in {episode.sim_time_s:.1f} s)")
     if args.plot:
@@ -281,21 +344,84 @@ def _sim_render(args: argparse.Namespace) -> int:
 
 
 def _sim_bench(args: argparse.Namespace) -> int:
+    from hormodular.progress import heartbeat
     from hormodular.robots import load_robot
-    from hormodular.sim.benchmark import bench_bullet, bench_planar
+    from hormodular.sim.benchmark import bench_engine, bench_planar
 
     robot = load_robot(args.robot)
     servo = _servo(args)
-    if args.engine == "planar":
-        result = bench_planar(robot, time_s=args.time, servo=servo)
-    else:
-        result = bench_bullet(robot, time_s=args.time, servo=servo, fidelity=not args.no_fidelity)
+    with heartbeat("sim bench"):
+        if args.engine == "planar":
+            result = bench_planar(robot, time_s=args.time, servo=servo)
+        else:
+            result = bench_engine(
+                robot,
+                engine=args.engine,
+                time_s=args.time,
+                servo=servo,
+                fidelity=not args.no_fidelity,
+            )
     if args.json:
         print(json.dumps(_json_safe(result)))
     else:
-        for key, value in result.items():
-            print(f"{key}: {value}")
+        print(bench_text(result))
     return 0
+
+
+def bench_text(result: dict[str, object]) -> str:
+    """The benchmark result as text: ``key: value`` lines, then one table per group.
+
+    Scalars come first; mappings of numbers (one per timed episode) share one table, a row
+    each; a mapping of such mappings or a list of them becomes a table of its own.
+    """
+    scalars = [(k, v) for k, v in result.items() if not isinstance(v, dict | list)]
+    width = max((len(k) for k, _ in scalars), default=0)
+    lines = [f"{k + ':':<{width + 1}} {_cell(v)}" for k, v in scalars]
+    flat = {k: v for k, v in result.items() if isinstance(v, dict) and not _nested(v)}
+    if flat:
+        lines += ["", *_table("episode", flat)]
+    for key, value in result.items():
+        if isinstance(value, dict) and _nested(value):
+            lines += ["", f"{key}:", *_table("", value)]
+        elif isinstance(value, list) and all(isinstance(row, dict) for row in value):
+            lines += ["", f"{key}:", *_table("", {str(i + 1): row for i, row in enumerate(value)})]
+    return "\n".join(lines)
+
+
+def _nested(mapping: dict) -> bool:
+    return any(isinstance(v, dict) for v in mapping.values())
+
+
+def _table(title: str, rows: dict[str, dict]) -> list[str]:
+    """Rows named by key, one column per field any row has ("-" where a row lacks it)."""
+    columns = list(dict.fromkeys(c for row in rows.values() for c in row))
+    cells = [[title, *columns]] + [
+        [name, *(_cell(row.get(c, "-")) for c in columns)] for name, row in rows.items()
+    ]
+    widths = [max(len(line[i]) for line in cells) for i in range(len(cells[0]))]
+    return [
+        "  ".join(
+            cell.ljust(w) if i == 0 or not _numeric(cell) else cell.rjust(w)
+            for i, (cell, w) in enumerate(zip(line, widths, strict=True))
+        ).rstrip()
+        for line in cells
+    ]
+
+
+def _cell(value: object) -> str:
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return "-"
+        return f"{value:.1f}" if abs(value) >= 100 else f"{value:.4g}"
+    return "-" if value is None else str(value)
+
+
+def _numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return text == "-"
+    return True
 
 
 def _json_safe(value: object) -> object:

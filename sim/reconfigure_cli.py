@@ -17,7 +17,8 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-from hormodular.controller.cli import add_protocol_options
+from hormodular import argtypes
+from hormodular.controller.cli import add_protocol_options, check_role_tables
 
 log = logging.getLogger("hormodular.sim")
 
@@ -33,7 +34,12 @@ def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
         description="Run a reconfiguration scenario (bundled name or YAML file) in PyBullet "
         "and report each event's detection latency and the speed before and after.",
     )
-    parser.add_argument("scenario", help="bundled scenario name or scenario file (.yaml)")
+    parser.add_argument(
+        "scenario", nargs="?", help="bundled scenario name or scenario file (.yaml)"
+    )
+    parser.add_argument(
+        "--list", action="store_true", help="list the bundled scenarios (with --json: as JSON)"
+    )
     parser.add_argument(
         "--protocol",
         choices=("general", "thesis"),
@@ -41,8 +47,8 @@ def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
         help="hormone protocol (default: the scenario's, usually general)",
     )
     _add_imu_option(parser)
-    parser.add_argument("--seed", type=int, default=0, help="IMU noise seed (0)")
-    parser.add_argument("--time", type=float, default=None, help="simulated seconds")
+    parser.add_argument("--seed", type=argtypes.seed, default=0, help="IMU noise seed (0)")
+    parser.add_argument("--time", type=argtypes.sim_seconds, default=None, help="simulated seconds")
     parser.add_argument("--plot", type=Path, help="draw distance, phases and events into a PNG")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.set_defaults(func=reconfigure_command)
@@ -62,7 +68,7 @@ def add_hormone_options(parser: argparse.ArgumentParser) -> None:
 def _add_imu_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--imu-noise",
-        type=float,
+        type=argtypes.number(minimum=0),
         default=None,
         metavar="DEG",
         help="read module orientations from the simulated IMU with this noise (degrees); "
@@ -118,6 +124,8 @@ def sim_run_hormone(args: argparse.Namespace) -> int:
 
     protocol = hormone_protocol(args)
     robot, gait_table, frequency, settings, servo, _ = _episode_inputs(args)
+    role_tables = load_role_tables(args.role_table)
+    check_role_tables(robot, role_tables, args.role_table)
     own_table = bool(args.gait or args.wave)
     if protocol == "general" and not own_table and (args.frequency or args.frequency_table):
         log.warning(
@@ -131,7 +139,7 @@ def sim_run_hormone(args: argparse.Namespace) -> int:
         protocol=protocol,
         imu_noise_deg=args.imu_noise,
         imu_seed=args.seed if args.seed is not None else 0,
-        role_tables=load_role_tables(args.role_table),
+        role_tables=role_tables,
         time_s=args.time,
         servo=servo,
         settings=settings,
@@ -190,6 +198,10 @@ def reconfigure_command(args: argparse.Namespace) -> int:
     from hormodular.sim.reconfigure import run_scenario
     from hormodular.sim.scenario import load_scenario
 
+    if args.list:
+        return list_scenarios(json_output=args.json)
+    if args.scenario is None:
+        raise SimError("give a scenario (bundled name or .yaml file), or --list", field="SCENARIO")
     if args.imu_noise is not None and not (math.isfinite(args.imu_noise) and args.imu_noise >= 0):
         raise SimError(f"must be >= 0 degrees, got {args.imu_noise}", field="--imu-noise")
     if args.time is not None and not (math.isfinite(args.time) and args.time > 0):
@@ -231,3 +243,29 @@ def reconfigure_command(args: argparse.Namespace) -> int:
             f"  {bound:>7}  {event.speed_before_cm_s:>6.2f} -> {event.speed_after_cm_s:.2f}{mark}"
         )
     return 1 if run.failed else 0
+
+
+def list_scenarios(*, json_output: bool = False) -> int:
+    """``sim reconfigure --list``: name, robot, length and description of each bundled one."""
+    import textwrap
+
+    from hormodular.sim.scenario import bundled_scenario_names, load_scenario
+
+    scenarios = [load_scenario(name) for name in bundled_scenario_names()]
+    rows = [
+        {
+            "name": s.name,
+            "robot": s.robot.name,
+            "time_s": s.time_s,
+            "events": len(s.events),
+            "description": " ".join(s.description.split()),
+        }
+        for s in scenarios
+    ]
+    if json_output:
+        print(json.dumps(rows))
+        return 0
+    for row in rows:
+        print(f"{row['name']}: {row['robot']}, {row['time_s']:g} s, {row['events']} event(s)")
+        print(textwrap.indent(textwrap.fill(row["description"], 86), "  "))
+    return 0

@@ -129,3 +129,23 @@ def test_dashboard_run_lifecycle(browser: tuple[WebDriver, Path], tmp_path: Path
         assert status == "cancelled"
     finally:
         service.stop()
+
+
+def test_api_docs_render_offline(browser: tuple[WebDriver, Path], tmp_path: Path) -> None:
+    driver, _ = browser
+    service = ServiceProcess(
+        f"sqlite:///{tmp_path / 'runs.db'}", tmp_path / "service.log", "--max-runs", "0"
+    )
+    try:
+        driver.get(service.url + "/docs")
+        wait = WebDriverWait(driver, 60, poll_frequency=0.2)
+        # Swagger UI drew the operations of the OpenAPI schema: its script and styles loaded.
+        operations = wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, ".opblock-summary-path"))
+        paths = {element.get_attribute("data-path") for element in operations}
+        assert {"/api/runs", "/api/health"} <= paths
+        styled = driver.execute_script(
+            "return getComputedStyle(document.querySelector('.opblock')).borderStyle"
+        )
+        assert styled == "solid"  # swagger-ui.css applied
+    finally:
+        service.stop()
