@@ -74,7 +74,11 @@ def test_report_shape_statistics_and_same_seed_same_numbers(tmp_path, capsys):
     ],
 )
 def test_bad_input_exits_2_naming_the_option(capsys, extra, field):
-    assert main([*ARGV, *extra]) == 2
+    try:
+        status = main([*ARGV, *extra])
+    except SystemExit as stop:  # refused while parsing (hormodular.argtypes)
+        status = stop.code
+    assert status == 2
     err = capsys.readouterr().err
     assert field in err and "Traceback" not in err
 
