@@ -18,23 +18,62 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import httpx
 import numpy as np
 
 
-def _start_service(folder: Path, workers: int, runs: int) -> tuple[subprocess.Popen[bytes], str]:
+def start_service(
+    folder: Path,
+    workers: int,
+    runs: int,
+    *,
+    extra: Sequence[str] = (),
+    env: Mapping[str, str] | None = None,
+) -> tuple[subprocess.Popen[bytes], str]:
+    """``evolve serve`` on SQLite in ``folder``, in its own process group; (process, URL).
+
+    Returns once the service answers ``/api/health``.
+    """
     command = [sys.executable, "-m", "hormodular.cli", "evolve", "serve", "--port", "0"]
     command += ["--db", f"sqlite:///{folder / 'bench.db'}", "--workers", str(workers)]
-    command += ["--max-runs", str(runs)]
+    command += ["--max-runs", str(runs), *extra]
     log = open(folder / "service.log", "wb")
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=log, start_new_session=True)
+    process = subprocess.Popen(
+        command,
+        stdout=subprocess.PIPE,
+        stderr=log,
+        start_new_session=True,
+        env={**os.environ, **(env or {})},
+    )
     assert process.stdout is not None
     banner = process.stdout.readline().decode()
     if "http://" not in banner:
         raise SystemExit(f"the service did not start; see {folder / 'service.log'}")
-    return process, banner.split()[-1].rstrip("/")
+    url = banner.split()[-1].rstrip("/")
+    with httpx.Client(base_url=url, timeout=30) as client:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                client.get("/api/health").raise_for_status()
+                return process, url
+            except httpx.HTTPError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.2)
+
+
+def stop_process(process: subprocess.Popen[bytes], *, timeout_s: float) -> None:
+    """SIGTERM a process started in its own group; SIGKILL the group after ``timeout_s``."""
+    if process.poll() is None:
+        process.send_signal(signal.SIGTERM)
+    try:
+        process.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
 
 
 def _timed_gets(client: httpx.Client, ids: list[str], count: int) -> tuple[list[float], int]:
@@ -55,18 +94,9 @@ def measure(
 ) -> dict[str, object]:
     """Run the benchmark and return its figures."""
     with tempfile.TemporaryDirectory(prefix="hm-bench-service-") as tmp:
-        process, url = _start_service(Path(tmp), workers, runs)
+        process, url = start_service(Path(tmp), workers, runs)
         try:
             client = httpx.Client(base_url=url, timeout=30)
-            deadline = time.monotonic() + 60
-            while True:
-                try:
-                    client.get("/api/health").raise_for_status()
-                    break
-                except httpx.HTTPError:
-                    if time.monotonic() > deadline:
-                        raise
-                    time.sleep(0.2)
             spec = {
                 "robot": "MultiDof-7-tripod",
                 "population": population,
@@ -91,12 +121,7 @@ def measure(
             load_after = os.getloadavg()[0]
             statuses = [client.get(f"/api/runs/{i}").json()["status"] for i in ids]
         finally:
-            process.send_signal(signal.SIGTERM)
-            try:
-                process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait()
+            stop_process(process, timeout_s=30.0)
     values = np.asarray(latencies)
     return {
         "idle_p50_ms": round(float(np.percentile(idle, 50)), 2),

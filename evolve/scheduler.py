@@ -133,8 +133,11 @@ class ResilientProcessPool(Executor):
         items: Iterable[T],
         *,
         cancel: threading.Event | None = None,
+        on_retry: Callable[[int], None] | None = None,
     ) -> list[R]:
         """``[fn(item) for item in items]`` in the workers; retried when a worker dies.
+
+        ``on_retry(n)`` is told how many evaluations are resubmitted after each loss.
 
         Raises:
             RunInterrupted: ``cancel`` was set (pending evaluations are dropped).
@@ -166,6 +169,8 @@ class ResilientProcessPool(Executor):
                         f"worker processes died {attempts} times on one batch"
                     ) from None
                 self._replace(epoch)
+                if on_retry is not None:
+                    on_retry(len(batch) - len(results))
         return [results[index] for index in range(len(batch))]
 
     def warm_up(self) -> None:
@@ -200,19 +205,28 @@ class ResilientProcessPool(Executor):
 
 
 class _RunView(Executor):
-    """What one run's :class:`Evolution` sees: the shared executor plus the run's stop flag."""
+    """What one run's :class:`Evolution` sees: the shared executor plus the run's stop flag.
+
+    ``retried`` counts the run's evaluations that the shared executor re-ran after losing
+    their worker or node.
+    """
 
     def __init__(self, shared: Executor, interrupt: threading.Event) -> None:
         self.workers = shared.workers
+        self.retried = 0
         self._shared = shared
         self._interrupt = interrupt
+
+    def _count(self, evaluations: int) -> None:
+        self.retried += evaluations
 
     def map(self, fn: Callable[[T], R], items: Iterable[T]) -> list[R]:
         """Map on the shared executor; raises :class:`RunInterrupted` once interrupted."""
         if self._interrupt.is_set():
             raise RunInterrupted("run interrupted")
-        mapper: Any = self._shared.map  # shared executors take ``cancel=`` (see Scheduler)
-        return list(mapper(fn, items, cancel=self._interrupt))
+        # Shared executors take ``cancel=`` and ``on_retry=`` (see Scheduler).
+        mapper: Any = self._shared.map
+        return list(mapper(fn, items, cancel=self._interrupt, on_retry=self._count))
 
 
 def robot_file_digest(robot_yaml: str) -> str:
@@ -298,8 +312,9 @@ class Scheduler:
 
     Args:
         store: where runs, generations and states live.
-        executor: shared evaluation executor, thread-safe and with a ``cancel=`` event keyword
-            on ``map`` (``ResilientProcessPool`` or ``RayExecutor``); not closed here.
+        executor: shared evaluation executor, thread-safe, whose ``map`` takes a ``cancel=``
+            event and an ``on_retry=`` callback (``ResilientProcessPool`` or
+            ``RayExecutor``); not closed here.
         max_runs: runs executed concurrently by this process.
         robots_dir: server-owned folder for uploaded robots' validated YAML.
         fitness: task scoring function (the simulator by default).
@@ -435,12 +450,14 @@ class Scheduler:
         except HormodularError as error:
             return FAILED, error.message
         previous_best = self.store.best(record.id)
+        view: Any = evolution.evaluator
         try:
             while not evolution.finished:
                 if self._cancelled(record.id) or record.id in self.store.cancel_requested(
                     [record.id]
                 ):
                     return CANCELLED, None
+                retried_before = view.retried
                 generation = evolution.step_generation()
                 best = self._best_payload(evolution, fitness_wrap, previous_best)
                 previous_best = best
@@ -453,6 +470,7 @@ class Scheduler:
                     wall_s=generation.wall_s,
                     created_at=time.time(),
                     failed=generation.failed,
+                    retried=view.retried - retried_before,
                 )
                 committed = self.store.commit_generation(
                     record.id, self.owner, row=row, state=evolution.state_dict(), best=best

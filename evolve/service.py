@@ -118,13 +118,18 @@ class RunSummary(BaseModel):
 
 
 class RunTimings(BaseModel):
-    """When the run was created/started/finished (Unix s) and its evaluation wall time (s)."""
+    """When the run was created/started/finished (Unix s) and its evaluation wall time (s).
+
+    ``retried_evaluations``: evaluations re-run because their worker process or cluster node
+    was lost (they give the same result, only later).
+    """
 
     created_at: float
     started_at: float | None
     finished_at: float | None
     wall_s: float
     wall_s_per_generation: float | None
+    retried_evaluations: int = 0
 
 
 class RunDetail(RunSummary):
@@ -350,6 +355,7 @@ def detail(run: RunRecord) -> RunDetail:
         finished_at=run.finished_at,
         wall_s=run.wall_s,
         wall_s_per_generation=run.wall_s / run.generation if run.generation else None,
+        retried_evaluations=run.retried_evaluations,
     )
     spec = {k: v for k, v in run.spec.items() if k != "robot"} | {"robot": run.robot_name}
     return RunDetail(

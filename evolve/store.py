@@ -32,8 +32,10 @@ from sqlalchemy import (
     create_engine,
     event,
     func,
+    inspect,
     or_,
     select,
+    text,
     update,
 )
 from sqlalchemy.engine import Engine, make_url
@@ -109,6 +111,8 @@ class RunRecord:
     cancel_requested: bool
     owner: str | None
     heartbeat_at: float | None
+    #: Evaluations re-run because the worker or node computing them was lost.
+    retried_evaluations: int = 0
 
     @property
     def finished(self) -> bool:
@@ -122,7 +126,9 @@ class GenerationRow:
 
     ``best_cm_s`` is the best speed of the run so far, ``mean_cm_s``/``worst_cm_s`` over this
     generation's successful evaluations (``None`` = all failed; ``failed`` counts them);
-    ``evaluations`` the running total; ``wall_s`` the run's wall time so far.
+    ``evaluations`` the running total; ``wall_s`` the run's wall time so far. ``retried``
+    counts this generation's evaluations that were re-run after losing their worker or node
+    (added to the run's ``retried_evaluations``; not part of the history line).
     """
 
     generation: int
@@ -133,6 +139,7 @@ class GenerationRow:
     wall_s: float
     created_at: float
     failed: int = 0
+    retried: int = 0
 
     def as_dict(self) -> dict[str, Any]:
         """The ``history.jsonl`` line of this generation."""
@@ -263,6 +270,7 @@ class _Run(_Base):
     cancel_requested: Mapped[bool] = mapped_column(Boolean, default=False)
     owner: Mapped[str | None] = mapped_column(String(200), nullable=True)
     heartbeat_at: Mapped[float | None] = mapped_column(Float, nullable=True)
+    retried_evaluations: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
 
 
 class _Payload(_Base):
@@ -308,7 +316,25 @@ def _record(run: _Run) -> RunRecord:
         cancel_requested=bool(run.cancel_requested),
         owner=run.owner,
         heartbeat_at=run.heartbeat_at,
+        retried_evaluations=int(run.retried_evaluations or 0),
     )
+
+
+def _add_missing_columns(engine: Engine) -> None:
+    """Add the columns newer versions declare to tables an older version created."""
+    present = inspect(engine)
+    with engine.begin() as connection:
+        for table in _Base.metadata.sorted_tables:
+            have = {column["name"] for column in present.get_columns(table.name)}
+            for column in table.columns:
+                if column.name in have:
+                    continue
+                kind = column.type.compile(dialect=engine.dialect)
+                default = column.server_default.arg if column.server_default is not None else None
+                clause = f" NOT NULL DEFAULT {default}" if default is not None else ""
+                connection.execute(
+                    text(f'ALTER TABLE {table.name} ADD COLUMN "{column.name}" {kind}{clause}')
+                )
 
 
 def normalise_database_url(url: str) -> str:
@@ -379,6 +405,7 @@ class SqlRunStore(RunStore):
             else:
                 self._engine = create_engine(self.url, pool_pre_ping=True, pool_size=8)
             _Base.metadata.create_all(self._engine)
+            _add_missing_columns(self._engine)
         except Exception as error:
             raise StoreError(f"cannot open the database: {error}", field="--db") from None
         self._read = sessionmaker(self._engine, expire_on_commit=False)
@@ -410,6 +437,7 @@ class SqlRunStore(RunStore):
             created_at=time.time(),
             wall_s=0.0,
             cancel_requested=False,
+            retried_evaluations=0,
         )
         with self._writing() as session:
             session.add(run)
@@ -562,6 +590,7 @@ class SqlRunStore(RunStore):
             run.best_speed_cm_s = _finite_or_none(best_speed)
             run.mean_speed_cm_s = _finite_or_none(row.mean_cm_s)
             run.wall_s = row.wall_s
+            run.retried_evaluations = (run.retried_evaluations or 0) + row.retried
             run.heartbeat_at = time.time()
         return True
 

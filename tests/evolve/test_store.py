@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import pwd
@@ -201,6 +202,39 @@ def test_claim_commit_finish(store: SqlRunStore) -> None:
     assert not store.finish(run.id, "someone-else", DONE)
     assert store.finish(run.id, owner, DONE)
     assert store.get_run(run.id).status == DONE and store.get_run(run.id).finished_at
+
+
+def test_retried_evaluations_add_up(store: SqlRunStore) -> None:
+    run = store.create_run(SPEC, robot_name="MultiDof-7-tripod")
+    owner = new_owner_id()
+    store.claim_next(owner, lease_s=30)
+    for number, retried in ((1, 2), (2, 0), (3, 3)):
+        row = dataclasses.replace(generation(number, 1.0, 1.0), retried=retried)
+        assert store.commit_generation(run.id, owner, row=row, state={}, best=None)
+    assert store.get_run(run.id).retried_evaluations == 5
+    assert "retried" not in store.history(run.id)[0].as_dict()
+
+
+def test_database_of_an_older_version_gains_the_new_column(tmp_path: Path) -> None:
+    import sqlite3
+
+    path = tmp_path / "old.db"
+    SqlRunStore(f"sqlite:///{path}").close()
+    with sqlite3.connect(path) as connection:  # the table as the previous version made it
+        connection.execute("ALTER TABLE evolve_runs DROP COLUMN retried_evaluations")
+        connection.execute(
+            "INSERT INTO evolve_runs (id, spec, robot_name, status, generation, evaluations,"
+            " created_at, wall_s, cancel_requested) "
+            " VALUES ('old', '{}', 'r', 'done', 0, 0, 1, 0, 0)"
+        )
+    store = SqlRunStore(f"sqlite:///{path}")
+    try:
+        assert store.get_run("old").retried_evaluations == 0
+    finally:
+        store.close()
+    with sqlite3.connect(path) as connection:
+        columns = {row[1] for row in connection.execute("PRAGMA table_info(evolve_runs)")}
+    assert "retried_evaluations" in columns
 
 
 def test_failed_scores_are_stored_as_null(store: SqlRunStore) -> None:
