@@ -51,9 +51,13 @@ def test_dead_worker_is_replaced_and_its_evaluation_retried(tmp_path: Path) -> N
     marker = str(tmp_path / "crashed")
     pool = ResilientProcessPool(2)
     try:
-        results = pool.map(crash_once, [(marker, value) for value in range(6)])
+        retried: list[int] = []
+        jobs = [(marker, value) for value in range(6)]
+        results = pool.map(crash_once, jobs, on_retry=retried.append)
         assert results == [0, 10, 20, 30, 40, 50]
         assert pool.replacements == 1
+        # One loss reported: job 3 and whatever else had not returned when the pool broke.
+        assert len(retried) == 1 and 1 <= retried[0] <= len(jobs)
         assert Path(marker).read_text() == "crashed"
         assert pool.map(square, [5]) == [25]  # the new pool serves later batches
     finally:
