@@ -22,6 +22,8 @@ import pytest
 
 from hormodular.evolve.store import RUNNING, SqlRunStore
 
+from .test_store import PostgresCluster, postgres_cluster  # noqa: F401 - fixture
+
 pytestmark = pytest.mark.slow
 
 TINY = {"robot": "MultiDof-7-tripod", "population": 6, "time_s": 1.0, "optimizer": "de"}
@@ -155,10 +157,19 @@ def outcome(client: httpx.Client, run_id: str) -> dict[str, Any]:
     }
 
 
+@pytest.fixture(params=["sqlite", "postgresql"])
+def service_db(request: pytest.FixtureRequest, tmp_path: Path) -> str:
+    """A fresh database of each backend for a service."""
+    if request.param == "sqlite":
+        return f"sqlite:///{tmp_path / 'runs.db'}"
+    cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
+    return cluster.create_database(f"service_{os.getpid()}_{time.monotonic_ns()}")
+
+
 def test_sigkill_and_restart_resume_with_the_same_result(
-    start_service: Any, tmp_path: Path
+    start_service: Any, service_db: str
 ) -> None:
-    db_url = f"sqlite:///{tmp_path / 'runs.db'}"
+    db_url = service_db
     spec = {**TINY, "generations": 2, "seed": 21}
     first = start_service(db_url)
     run_id = first.client.post("/api/runs", json=spec).json()["id"]
