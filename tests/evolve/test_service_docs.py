@@ -5,7 +5,9 @@ from __future__ import annotations
 import json
 import re
 import shlex
+import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -97,3 +99,17 @@ def test_the_curl_session_runs(tmp_path: Path) -> None:
     finally:
         service.stop()
     assert run_id is not None
+
+
+@pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="needs systemd-analyze")
+def test_the_systemd_unit_verifies(tmp_path: Path) -> None:
+    text = DOC.read_text(encoding="utf-8")
+    unit = text.split("```ini\n", 1)[1].split("```", 1)[0]
+    # The documented install prefix, pointed at this environment so ExecStart exists.
+    unit = unit.replace("/opt/hormodular/.venv", sys.prefix)
+    path = tmp_path / "hormodular-evolve.service"
+    path.write_text(unit, encoding="utf-8")
+    done = subprocess.run(
+        ["systemd-analyze", "verify", str(path)], capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
