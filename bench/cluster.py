@@ -59,8 +59,8 @@ def free_port() -> int:
 class RayNode:
     """One ``ray start --block`` process (head or worker) in its own process group.
 
-    Killing the group is what losing the machine does: the raylet, its object store and every
-    worker process of the node die at once.
+    Killing the node's session is what losing the machine does: the raylet, its object store
+    and every worker process of the node die at once.
     """
 
     def __init__(
@@ -114,12 +114,34 @@ class RayNode:
                 raise ClusterError(f"Ray node {self.name} did not start:\n{tail}")
             time.sleep(0.3)
 
+    def _titles(self) -> dict[int, bytes]:
+        """Process id → command line of every process of the node's session.
+
+        Ray puts each worker in its own process group, but all stay in the session that
+        ``ray start`` opened.
+        """
+        found = {}
+        for entry in Path("/proc").iterdir():
+            if not entry.name.isdigit():
+                continue
+            try:
+                if os.getsid(int(entry.name)) == self.process.pid:
+                    found[int(entry.name)] = (entry / "cmdline").read_bytes()
+            except (OSError, ProcessLookupError):
+                continue
+        return found
+
+    def busy(self) -> bool:
+        """True while one of the node's workers runs a task (process title ``ray::_call``)."""
+        return any(title.startswith(b"ray::_call") for title in self._titles().values())
+
     def kill(self) -> None:
-        """SIGKILL the node's whole process group (raylet, object store, workers)."""
-        try:
-            os.killpg(self.process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+        """SIGKILL every process of the node at once (raylet, object store, workers)."""
+        for pid in self._titles():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         self.process.wait()
 
     def stop(self) -> None:
@@ -232,8 +254,9 @@ def run_with_node_loss(
 ) -> dict[str, Any]:
     """Queue ``spec`` on a service using ``cluster``; kill a worker node mid-run.
 
-    The node is killed ``kill_delay_s`` after generation ``kill_after_generation`` is
-    committed, i.e. while the next generation's evaluations are in flight.
+    The node is killed once generation ``kill_after_generation`` is committed and, after
+    ``kill_delay_s``, one of the node's workers is evaluating (its process title says so), so
+    at least one evaluation is lost with it.
 
     Returns:
         ``{"status", "gait_table", "history", "retried_evaluations", "node_killed"}``.
@@ -260,7 +283,10 @@ def run_with_node_loss(
         node_killed = run()["status"] == "running"
         if node_killed:
             time.sleep(kill_delay_s)
-            cluster.workers[-1].kill()
+            victim = cluster.workers[-1]
+            _wait(lambda: victim.busy() or _ended(run()), timeout_s, "a task on the node")
+            node_killed = victim.busy()
+            victim.kill()
         final = _wait(lambda: _ended(run()), timeout_s, "the end of the run")
         best = client.get(f"/api/runs/{run_id}/best").json()
         history = client.get(f"/api/runs/{run_id}/history").json()
