@@ -72,6 +72,8 @@ def webgl_browser(tmp_path: Path):
             "--no-first-run",
             f"--user-data-dir={tmp_path / f'profile-{len(drivers)}'}",
             f"--window-size={width},{height}",
+            # offline, as on a robot's laptop: only loopback resolves, so no page may need a CDN
+            "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
         ):
             options.add_argument(flag)
         options.set_capability("goog:loggingPrefs", {"browser": "ALL"})

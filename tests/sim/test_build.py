@@ -1,4 +1,5 @@
-"""Build stage ``sim``: a URDF per bundled robot and built-in servo, loadable by PyBullet."""
+"""Build stage ``sim``: a URDF (PyBullet loads it) and an MJCF (MuJoCo compiles it) per
+bundled robot and built-in servo."""
 
 from __future__ import annotations
 
@@ -14,10 +15,10 @@ def test_the_stage_writes_every_robot_for_every_servo(build_dir):
     from hormodular.sim.bullet import import_pybullet, quiet_stdout
 
     folder = build_dir / "sim" / "urdf"
-    if not folder.is_dir():  # run alone: build here (make test built it already)
+    if not folder.is_dir() or not (build_dir / "sim" / "mjcf").is_dir():  # run alone
         artifacts = build(build_dir)
-        urdf_folders = {a.path.name for a in artifacts if a.path.parent == folder}
-        assert urdf_folders == set(builtin_servos())
+        folders = {(a.path.parent.name, a.path.name) for a in artifacts if a.path.is_dir()}
+        assert {(kind, servo) for kind in ("urdf", "mjcf") for servo in builtin_servos()} <= folders
     p = import_pybullet()
     with quiet_stdout():
         client = p.connect(p.DIRECT)
@@ -29,6 +30,13 @@ def test_the_stage_writes_every_robot_for_every_servo(build_dir):
                 assert p.getNumJoints(body, physicsClientId=client) >= 1
     finally:
         p.disconnect(client)
+    from hormodular.sim.mujoco_engine import import_mujoco
+
+    mujoco = import_mujoco()
+    for servo in builtin_servos():
+        for robot in bundled_robot_names():
+            path = build_dir / "sim" / "mjcf" / servo / f"{robot}.xml"
+            assert mujoco.MjModel.from_xml_path(str(path)).nu >= 1
 
 
 @pytest.mark.slow

@@ -11,6 +11,7 @@ import pytest
 from PIL import Image
 
 from hormodular.cli import main
+from hormodular.robots import load_robot
 
 REPO = Path(__file__).resolve().parents[2]
 RUN_KEYS = {
@@ -210,9 +211,105 @@ def test_bench_json_shapes(capsys):
     assert result["merged_links"] is True
     for floor in result["box_chain_floor"].values():
         assert floor["bodies"] == 3 and floor["cpu_real_time_factor"] > 0
+    mujoco = _json(
+        capsys,
+        [
+            "sim",
+            "bench",
+            "Kusanagi-2",
+            "--engine",
+            "mujoco",
+            "--time",
+            "1",
+            "--no-fidelity",
+            "--json",
+        ],
+    )
+    assert set(result) - {"box_chain_floor"} <= set(mujoco)  # today's schema, and more
+    assert mujoco["engine"] == "mujoco" and mujoco["merged_links"] is True
+    assert mujoco["time_step_s"] == pytest.approx(0.004)
+    assert mujoco["speedup_oscillators_cpu"] == pytest.approx(
+        mujoco["oscillators"]["cpu_real_time_factor"] / mujoco["bullet"]["cpu_real_time_factor"],
+        rel=0.01,
+    )
+    assert 0 < mujoco["timers"]["constraint_solver_us"] < mujoco["timers"]["step_us"]
     planar = _json(
         capsys, ["sim", "bench", "Kusanagi-2", "--engine", "planar", "--time", "1", "--json"]
     )
     assert planar["speedup"] == pytest.approx(
         planar["bullet"]["wall_s"] / planar["planar"]["wall_s"], rel=0.01
     )
+
+
+@pytest.mark.parametrize("command", ["sim run", "sim render", "robot run"])
+def test_another_robots_role_table_is_refused_naming_both_signatures(command, tmp_path, capsys):
+    from hormodular.controller import discover
+
+    table = REPO / "controller" / "data" / "roles" / "role-MultiDof-7-tripod.txt"
+    argv = [*command.split(), "Kusanagi-2", "--controller", "hormone", "--role-table", str(table)]
+    argv += {
+        "sim run": ["--time", "0.2"],
+        "sim render": ["--time", "0.2", "--out", str(tmp_path / "x.gif")],
+        "robot run": ["--port", "loop://", "--time", "0.2"],
+    }[command]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    own = discover(load_robot("Kusanagi-2"), protocol="general").signature
+    other = discover(load_robot("MultiDof-7-tripod"), protocol="general").signature
+    assert "--role-table" in err and own in err and other in err
+    assert not (tmp_path / "x.gif").exists()
+
+
+def test_bench_text_is_a_readable_table() -> None:
+    from hormodular.sim.cli import bench_text
+
+    result = {
+        "robot": "Kusanagi-2",
+        "sim_time_s": 30.0,
+        "bare": {"wall_s": 0.5, "real_time_factor": 60.0},
+        "controller": {"wall_s": 0.75, "real_time_factor": 40.0, "speed_cm_s": 4.22},
+        "fidelity": [{"gait": "wave 40,0,90", "ratio": 1.035}],
+        "box_chain_floor": {"default": {"bodies": 3, "cpu_s": 0.0102}},
+    }
+    lines = bench_text(result).splitlines()
+    assert "{" not in "".join(lines) and "[" not in "".join(lines)
+    assert lines[0] == "robot:      Kusanagi-2" and lines[1] == "sim_time_s: 30"
+    header = lines.index("episode     wall_s  real_time_factor  speed_cm_s")
+    assert lines[header + 1] == "bare           0.5                60           -"
+    assert lines[header + 2] == "controller    0.75                40        4.22"
+    assert "fidelity:" in lines and "1  wave 40,0,90  1.035" in lines
+    assert "default       3  0.0102" in lines
+
+
+def test_urdf_build_takes_a_board_file_for_an_own_servo(tmp_path, capsys):
+    import re
+
+    import yourdfpy
+
+    text = (REPO / "docs" / "cad.md").read_text(encoding="utf-8")
+    for name in ("my-servo.yaml", "my-board.yaml"):
+        body = re.search(rf"`{name}`:\n\n```yaml\n(.*?)```", text, flags=re.S).group(1)
+        (tmp_path / name).write_text(body, encoding="utf-8")
+    argv = ["urdf", "build", "Kusanagi-2", "--servo-file", str(tmp_path / "my-servo.yaml")]
+    assert main([*argv, "--out", str(tmp_path / "a")]) == 2  # its default board is too small
+    assert "side_mm 36.5 would be enough" in capsys.readouterr().err
+    argv += ["--pcb-file", str(tmp_path / "my-board.yaml"), "--out", str(tmp_path / "b")]
+    assert main(argv) == 0
+    urdf = yourdfpy.URDF.load(str(tmp_path / "b" / "Kusanagi-2.urdf"), build_scene_graph=False)
+    assert len(urdf.actuated_joints) == 2
+    with pytest.raises(SystemExit):  # one board or the other
+        main([*argv[:-1], str(tmp_path / "c"), "--pcb", "skymega"])
+
+
+def test_reconfigure_lists_the_bundled_scenarios(capsys):
+    from hormodular.sim.scenario import bundled_scenario_names
+
+    assert main(["sim", "reconfigure", "--list", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert [r["name"] for r in rows] == bundled_scenario_names()
+    assert {r["robot"] for r in rows} == {"MultiDof-9-quad", "MultiDof-11-2"}
+    assert main(["sim", "reconfigure", "--list"]) == 0
+    text = capsys.readouterr().out
+    assert "tripod-quad-tripod: MultiDof-9-quad, 30 s, 2 event(s)" in text
+    assert main(["sim", "reconfigure"]) == 2
+    assert "or --list" in capsys.readouterr().err
