@@ -1,5 +1,5 @@
-"""The commands of docs/sim.md, performance.md, reconfigure.md and viewer.md run and print
-what they show.
+"""The commands of docs/sim.md, performance.md, reconfigure.md, viewer.md and robustness.md
+run and print what they show.
 
 docs/reconfigure.md's table of measured events is re-run row by row, too.
 """
@@ -46,7 +46,9 @@ def _comparable(line: str) -> str:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("page", ["sim.md", "performance.md", "reconfigure.md", "viewer.md"])
+@pytest.mark.parametrize(
+    "page", ["sim.md", "performance.md", "reconfigure.md", "viewer.md", "robustness.md"]
+)
 def test_documented_commands_run_and_print_what_the_page_shows(page, tmp_path, monkeypatch, capsys):
     commands = _console_commands(page)
     assert commands, f"no commands found in {page}"
