@@ -231,8 +231,12 @@ def test_cli_reconfigure_json_and_errors(tmp_path, capsys):
     assert [e["within_bound"] for e in result["events"]] == [False, True]
     with pytest.raises(SimError):
         _run_cli(["sim", "reconfigure", str(tmp_path / "missing.yaml")])
-    with pytest.raises(SimError):
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as stop:  # refused while parsing (hormodular.argtypes)
         _run_cli(["sim", "reconfigure", str(scenario), "--imu-noise", "-2"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "--imu-noise" in err and "must be >= 0" in err and "Traceback" not in err
 
 
 @pytest.mark.slow
