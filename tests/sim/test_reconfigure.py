@@ -231,8 +231,9 @@ def test_cli_reconfigure_json_and_errors(tmp_path, capsys):
     assert [e["within_bound"] for e in result["events"]] == [False, True]
     with pytest.raises(SimError):
         _run_cli(["sim", "reconfigure", str(tmp_path / "missing.yaml")])
-    with pytest.raises(SimError):
+    with pytest.raises(SystemExit) as refused:  # checked while parsing (hormodular.argtypes)
         _run_cli(["sim", "reconfigure", str(scenario), "--imu-noise", "-2"])
+    assert refused.value.code == 2
 
 
 @pytest.mark.slow
