@@ -16,7 +16,6 @@ Python work per physics step.
 from __future__ import annotations
 
 import ctypes
-import math
 import os
 import sys
 import tempfile
@@ -28,7 +27,6 @@ import numpy as np
 
 from hormodular.controller import RobotInterface
 from hormodular.sim.assembly import Assembly
-from hormodular.sim.errors import SimError
 from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.perturb import World
 from hormodular.sim.recorder import SteppedEpisode
@@ -270,25 +268,6 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         self._load()
         self._apply_targets([0.0] * self.joint_count)
         self._begin_episode()
-
-    def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
-        """Set the servo targets (degrees, index = module); clamped to ±90."""
-        if len(angles_deg) != self.joint_count:
-            raise SimError(
-                f"expected {self.joint_count} joint angles, got {len(angles_deg)}",
-                source=str(self.assembly.name),
-            )
-        targets = [math.radians(max(-90.0, min(90.0, float(a)))) for a in angles_deg]
-        if self.servo.deadband_rad > 0:
-            measured = self._measured_rad()
-            targets = [
-                self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
-            ]
-        self._apply_targets(targets)
-
-    def joint_angles(self) -> list[float]:
-        """Measured joint angles (degrees)."""
-        return [math.degrees(a) for a in self._measured_rad()]
 
     def base_pose(self) -> tuple[list[float], list[float]]:
         """World pose of the root link's frame (its hinge point): ``(xyz m, xyzw)``.

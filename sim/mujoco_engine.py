@@ -134,24 +134,8 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._step(round(s.settle_s / self._dt))
         self._begin_episode()
 
-    def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
-        """Set the servo targets (degrees, index = module); clamped to ±90."""
-        if len(angles_deg) != self.joint_count:
-            raise SimError(
-                f"expected {self.joint_count} joint angles, got {len(angles_deg)}",
-                source=str(self.assembly.name),
-            )
-        targets = [math.radians(max(-90.0, min(90.0, float(a)))) for a in angles_deg]
-        if self.servo.deadband_rad > 0:
-            measured = self.data.qpos[self._qpos].tolist()
-            targets = [
-                self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
-            ]
-        self._apply_targets(targets)
-
-    def joint_angles(self) -> list[float]:
-        """Measured joint angles (degrees)."""
-        return np.degrees(self.data.qpos[self._qpos]).tolist()
+    def _measured_rad(self) -> list[float]:
+        return self.data.qpos[self._qpos].tolist()
 
     def base_pose(self) -> tuple[list[float], list[float]]:
         """World pose of the root body's frame (its hinge point): ``(xyz m, xyzw)``.

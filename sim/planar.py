@@ -211,32 +211,12 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
         self._step(round(self.settings.settle_s / self._dt))
         self._begin_episode()
 
-    def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
-        """Set the servo targets (degrees, index = module); clamped to ±90."""
-        if len(angles_deg) != self.joint_count:
-            raise SimError(
-                f"expected {self.joint_count} joint angles, got {len(angles_deg)}",
-                source=self.assembly.name,
-            )
-        radians = math.radians
-        targets = [radians(-90.0 if a < -90.0 else (90.0 if a > 90.0 else a)) for a in angles_deg]
-        if self.servo.deadband_rad > 0:
-            measured = self._measured_rad()
-            targets = [
-                self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
-            ]
-        self._apply_targets(targets)
-
     def _apply_targets(self, targets_rad: Sequence[float]) -> None:
         self._targets = list(targets_rad)
         for (sign, rest, handle), target in zip(self._servos, self._targets, strict=True):
             value = sign * target + rest
             self._set_min(handle, value)
             self._set_max(handle, value)
-
-    def joint_angles(self) -> list[float]:
-        """Measured joint angles (degrees)."""
-        return [math.degrees(a) for a in self._measured_rad()]
 
     def base_pose(self) -> tuple[list[float], list[float]]:
         """World pose of the root body's frame (its hinge point): ``(xyz m, xyzw)``.

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
+
+from hormodular.sim.errors import SimError
 
 #: A centre of mass this far from the start (m) means the physics exploded.
 _FLUNG_AWAY_M = 100.0
@@ -19,8 +22,9 @@ class SteppedEpisode:
     """Clock, trajectory and distance for an engine that steps at a fixed ``dt``.
 
     The engine provides ``_dt`` (s), ``_step(count)`` (advance ``count`` physics steps
-    and add them to ``_steps``), ``centre_of_mass()`` ((3,) float, m), ``robot`` and
-    ``settings``; it calls :meth:`_begin_episode` at the end of ``reset()``. Time
+    and add them to ``_steps``), ``centre_of_mass()`` ((3,) float, m), ``_measured_rad()``
+    (joint angles, rad), ``_apply_targets(targets_rad)`` (the servos' set points),
+    ``robot`` and ``settings``; it calls :meth:`_begin_episode` at the end of ``reset()``. Time
     advances on a global grid of whole steps (many short ``advance`` calls do not
     drift); the centre of mass is sampled every ``1 / trajectory_rate_hz`` seconds.
     """
@@ -42,6 +46,26 @@ class SteppedEpisode:
         geometry = self.assembly.geometry
         self.servo = ServoModel.for_module(geometry, self.settings)
         return geometry
+
+    def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
+        """Set the servo targets (degrees, index = module); clamped to ±90, then the
+        servo's deadband applied against the measured angles."""
+        if len(angles_deg) != self.joint_count:
+            raise SimError(
+                f"expected {self.joint_count} joint angles, got {len(angles_deg)}",
+                source=str(self.assembly.name),  # type: ignore[attr-defined]
+            )
+        targets = [math.radians(max(-90.0, min(90.0, float(a)))) for a in angles_deg]
+        if self.servo.deadband_rad > 0:
+            measured = self._measured_rad()  # type: ignore[attr-defined]
+            targets = [
+                self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
+            ]
+        self._apply_targets(targets)  # type: ignore[attr-defined]
+
+    def joint_angles(self) -> list[float]:
+        """Measured joint angles (degrees)."""
+        return [math.degrees(a) for a in self._measured_rad()]  # type: ignore[attr-defined]
 
     def _begin_episode(self) -> None:
         self._steps = 0
