@@ -14,7 +14,10 @@ from hormodular.bench.cluster import LoopbackCluster, local_reference, run_with_
 
 pytestmark = pytest.mark.slow
 
-SPEC = {"robot": "MultiDof-7-tripod", "population": 4, "generations": 2, "time_s": 1.5, "seed": 3}
+# Two generations after the kill point, of 8 s episodes: each evaluation lasts a few tenths
+# of a second even on an idle machine, so the node is caught mid-task (with 1.5 s episodes
+# and one generation left, a quiet machine finished the run before the kill).
+SPEC = {"robot": "MultiDof-7-tripod", "population": 4, "generations": 3, "time_s": 8.0, "seed": 3}
 
 
 def test_worker_node_killed_mid_generation(tmp_path: Path) -> None:
@@ -22,10 +25,10 @@ def test_worker_node_killed_mid_generation(tmp_path: Path) -> None:
         reference = local_reference(SPEC)  # while the head boots
         cluster.start()
         assert cluster.nodes == 3
-        got = run_with_node_loss(cluster, SPEC, tmp_path, kill_delay_s=0.4)
+        got = run_with_node_loss(cluster, SPEC, tmp_path, kill_delay_s=0.0)
     assert got["node_killed"]
     assert got["status"] == "done", got["error"]
     assert got["retried_evaluations"] >= 1
     assert got["gait_table"] == reference["gait_table"]
     assert got["history"] == reference["history"]
-    assert [line["generation"] for line in got["history"]] == [1, 2]
+    assert [line["generation"] for line in got["history"]] == [1, 2, 3]
