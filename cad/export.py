@@ -32,6 +32,7 @@ import trimesh
 from manifold3d import Manifold
 
 from hormodular.cad import parts
+from hormodular.cad.assembly import assembly_json
 from hormodular.cad.checks import measure, require_printable, require_servo_fit
 from hormodular.cad.errors import PrintabilityError
 from hormodular.cad.fasteners import fastener_solid
@@ -143,6 +144,8 @@ def build_parts(
     for horn in module.horns:
         visual[f"upper-{horn}"] = f"visual/upper-{horn}.stl"
         files[visual[f"upper-{horn}"]] = stl_bytes(module.upper_mesh(horn))
+        visual[f"horn-{horn}"] = f"visual/horn-{horn}.stl"
+        files[visual[f"horn-{horn}"]] = stl_bytes(module.horn_mesh(horn))
 
     document = {
         "servo": servo.name,
@@ -158,6 +161,7 @@ def build_parts(
             "min_wall_required_mm": MIN_WALL_MM,
         },
         "fasteners": [f.to_json() for f in plan.fasteners],
+        "assembly": assembly_json(module, visual),
         "fastener_checks": [
             {
                 "name": check.name,

@@ -6,9 +6,12 @@ material. Two findings make a part need support material:
 
 - a **floating island**: a connected region of a layer (larger than
   :data:`MIN_ISLAND_MM2`) with nothing at all under it; it would be laid on air;
-- a long **overhang**: extrusion (bridges excepted: PrusaSlicer marks them
-  ``;TYPE:Bridge infill`` and anchors both ends) farther than
-  :data:`MAX_OVERHANG_MM` from material of the layer below.
+- a long **overhang**: extrusion farther than :data:`MAX_OVERHANG_MM` from
+  material of the layer below. Bridges are excepted: PrusaSlicer's
+  ``;TYPE:Bridge infill``, and an ``;TYPE:Overhang perimeter`` run (printed with
+  bridge flow and full fan) that starts and ends on material of the layer below and
+  spans at most :data:`MAX_BRIDGE_MM` — a perimeter strung across a slot's ceiling
+  between two anchors is a bridge, not a cantilever.
 
 The G-code is the slicer's own view of the part, so the check does not depend on
 how hormodular built the mesh.
@@ -30,6 +33,9 @@ MIN_ISLAND_MM2 = 1.0
 #: perimeter leans at most half its width out, and a ceiling arc of a few mm is
 #: bridged by its perimeters. Farther than this from the layer below is an overhang.
 MAX_OVERHANG_MM = 5.0
+#: Longest perimeter bridge (anchor to anchor) accepted without support. PLA with
+#: the profile's full fan on bridges spans this cleanly; longer ones sag.
+MAX_BRIDGE_MM = 15.0
 
 # PrusaSlicer writes every move in the plane as "G1 X.. Y.. [E..] [F..]".
 _TOKEN = re.compile(
@@ -79,28 +85,65 @@ class SupportReport:
 
 
 def read_layers(text: str) -> list[tuple[float, np.ndarray, np.ndarray]]:
-    """Extrusion segments per layer: ``(z, (n, 4) float x0 y0 x1 y1, (n,) bool bridge)``."""
-    layers: list[tuple[float, list[tuple[float, float, float, float]], list[bool]]] = []
+    """Extrusion segments per layer: ``(z, (n, 4) float x0 y0 x1 y1, (n,) int kind)``.
+
+    ``kind`` is 0 for ordinary extrusion, 1 for bridge infill, and ``2 + k`` for the
+    segments of the k-th overhang-perimeter run of the layer (consecutive moves of
+    one ``;TYPE:Overhang perimeter`` block).
+    """
+    layers: list[tuple[float, list[tuple[float, float, float, float]], list[int]]] = []
     x = y = 0.0
     kind = ""
+    run = 1
     for match in _TOKEN.finditer(text):
         z, new_kind, mx, my, extrude = match.groups()
         if z is not None:
             layers.append((float(z), [], []))
+            run = 1
         elif new_kind is not None:
             kind = new_kind.strip()
+            if kind == "Overhang perimeter":
+                run += 1
         else:
             nx, ny = float(mx), float(my)
             if extrude is not None and layers and not kind.startswith("Skirt"):
                 if float(extrude) > 0 and (nx, ny) != (x, y):
                     layers[-1][1].append((x, y, nx, ny))
-                    layers[-1][2].append(kind == "Bridge infill")
+                    code = {"Bridge infill": 1, "Overhang perimeter": run}.get(kind, 0)
+                    layers[-1][2].append(code)
             x, y = nx, ny
     return [
-        (z, np.asarray(segs, dtype=float).reshape(-1, 4), np.asarray(flags, dtype=bool))
-        for z, segs, flags in layers
+        (z, np.asarray(segs, dtype=float).reshape(-1, 4), np.asarray(kinds, dtype=int))
+        for z, segs, kinds in layers
         if segs
     ]
+
+
+def _bridged(segs: np.ndarray, kinds: np.ndarray, below: np.ndarray, low: np.ndarray) -> np.ndarray:
+    """(n,) bool: segments that bridge: bridge infill, or an overhang-perimeter run
+    anchored at both ends on the layer below and at most ``MAX_BRIDGE_MM`` long."""
+    bridged = kinds == 1
+    for run in np.unique(kinds[kinds >= 2]):
+        members = np.flatnonzero(kinds == run)
+        ends = np.array([segs[members[0], :2], segs[members[-1], 2:]])
+        cells = np.floor((ends - low) / CELL_MM).astype(int)
+        inside = np.all((cells >= 0) & (cells < below.shape), axis=1)
+        anchored = bool(inside.all()) and bool(_near(below, cells).all())
+        span = float(np.hypot(*(ends[1] - ends[0])))
+        if anchored and span <= MAX_BRIDGE_MM:
+            bridged[members] = True
+    return bridged
+
+
+def _near(grid: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """(n,) bool: material of ``grid`` within one cell of each of ``cells``."""
+    found = np.zeros(len(cells), dtype=bool)
+    for du in (-1, 0, 1):
+        for dv in (-1, 0, 1):
+            u = np.clip(cells[:, 0] + du, 0, grid.shape[0] - 1)
+            v = np.clip(cells[:, 1] + dv, 0, grid.shape[1] - 1)
+            found |= grid[u, v]
+    return found
 
 
 def support_report(gcode: Path | str) -> SupportReport:
@@ -116,7 +159,7 @@ def support_report(gcode: Path | str) -> SupportReport:
     islands: list[Island] = []
     worst, worst_z = 0.0, None
     below: np.ndarray | None = None
-    for z, segs, bridge in layers:
+    for z, segs, kinds in layers:
         grid = _draw(segs, low, shape)
         if below is not None:
             labels, count = ndimage.label(grid, structure=np.ones((3, 3)))
@@ -129,6 +172,7 @@ def support_report(gcode: Path | str) -> SupportReport:
                 if area >= MIN_ISLAND_MM2:
                     centre = low + cells.mean(axis=0) * CELL_MM
                     islands.append(Island(z, area, (float(centre[0]), float(centre[1]))))
+            bridge = _bridged(segs, kinds, below, low)
             hanging = grid & ~below & ~_draw(segs[bridge], low, shape)
             hanging &= np.isin(labels, list(touching - {0}))
             if hanging.any():

@@ -174,9 +174,13 @@ class REPYModule:
         """The servo as a mesh in assembly pose (module frame, mm)."""
         return to_trimesh(self.servo_solid())
 
+    def horn_solid(self, horn: str | None = None) -> Manifold:
+        """The mounted horn (round horns with their two cut flats) in assembly pose."""
+        return parts.horn_solid(self.layout, self.servo.horn(horn))
+
     def horn_mesh(self, horn: str | None = None) -> trimesh.Trimesh:
         """The mounted horn as a mesh in assembly pose (for pictures)."""
-        return to_trimesh(parts.horn_solid(self.layout, self.servo.horn(horn)))
+        return to_trimesh(self.horn_solid(horn))
 
     def collision_meshes(self) -> dict[str, list[trimesh.Trimesh]]:
         """Convex pieces per link (``{"lower": [...], "upper": [...]}``), ≤ 200 faces each.

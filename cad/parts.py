@@ -155,10 +155,17 @@ def _servo_opening(layout: ModuleLayout, slot_radius_mm: float) -> list[Manifold
     cutters = [prism_x(rectangle(cy0, cy1, -w, w), x0, x1)]
     r = slot_radius_mm
     seg = fit.segments(r)
+    near = [(y, z) for y, z in layout.tab_hole_centres_mm() if y > 0]
     for y, z in layout.tab_hole_centres_mm():
         edge = cy0 if y < 0 else cy1
         slot = CrossSection.batch_hull([circle(r, (y, z), seg), circle(r, (edge, z), seg)])
         cutters.append(prism_x(slot, x0, x1))
+    if len(near) > 1:
+        # Printed base down, the web between two slots of the near tab would start in
+        # mid-air (its only anchor is above the slots): one slot joins them, and its
+        # ceiling is a bridge between the hole tops, anchored on both sides.
+        joined = [circle(r, c, seg) for y, z in near for c in ((y, z), (cy1, z))]
+        cutters.append(prism_x(CrossSection.batch_hull(joined), x0, x1))
     return cutters
 
 
@@ -202,6 +209,7 @@ def upper_half(layout: ModuleLayout, horn: Horn, holes: HolePlan | None = None) 
     horn_cutters.append(
         prism_x(horn_outline(layout, horn, fit.horn_clearance_mm), layout.horn_seat_x_mm, hx1 + 1.0)
     )
+    horn_cutters.append(shaft_slot(layout))
     horn_ear = subtract(prism_x(ear, hx0, hx1), horn_cutters)
     ear_ranges = [layout.upper_pivot_ear_x_mm, layout.horn_ear_x_mm]
     ears = subtract(
@@ -209,6 +217,33 @@ def upper_half(layout: ModuleLayout, horn: Horn, holes: HolePlan | None = None) 
         [*_access_bores(layout, 1.0, holes, ear_ranges), *_base_room(layout, -1.0, ear_ranges)],
     )
     return union([base, ears]) ^ envelope(layout)
+
+
+def shaft_slot(layout: ModuleLayout) -> Manifold:
+    """The slot through the horn ear from the hub hole to the ear's edge toward −Y.
+
+    The servo shaft stands past the horn ear's inner face, so the upper half slides
+    on along −Y (:data:`UPPER_HALF_DIRECTION`) with the shaft running in this slot;
+    the horn goes on afterwards from outside, along the shaft.
+    """
+    x0, x1 = layout.horn_ear_x_mm
+    w = layout.servo.shaft_radius_mm + layout.fit.shaft_slot_clearance_mm
+    r = layout.upper_ear_radius_mm
+    # The mouth flares out at 45° so the ear's rim meets the slot at an obtuse corner
+    # (a square cut through the rounded rim would leave two knife edges).
+    flare = 2.5
+    mouth = CrossSection.hull_points(
+        [(-(r + 1.0), -(w + flare)), (-(r + 1.0), w + flare), (-(r - 1.5), w), (-(r - 1.5), -w)]
+    )
+    section = rectangle(-(r + 1.0), 0.0, -w, w) + mouth
+    return prism_x(section, x0 - 1.0, x1 + 1.0)
+
+
+#: How the upper half goes on: sliding along −Y (from the front), the shaft in its slot.
+UPPER_HALF_DIRECTION = (0.0, -1.0, 0.0)
+#: The round horn is keyed by two flats, each this fraction of its radius from the
+#: centre; the maker cuts them with pliers, as the thesis does for every horn (fig. 4.14).
+ROUND_HORN_FLAT = 0.8
 
 
 def _access_bores(
@@ -222,14 +257,14 @@ def _access_bores(
     to a hole than ``ACCESS_RADIUS_MM`` (room for a screw head or a nut), the ear is
     notched over its whole thickness from the hole's side to its outer edge,
     ``ACCESS_DEPTH_MM`` deep from the base's inner face (a notch, not a round bore,
-    so no knife edge is left on the ear).
+    so no knife edge is left on the ear). The notch's far side rises at 45° toward
+    the ear's edge (:func:`_notch_section`): printed base down, the ear above it
+    then grows out at 45° instead of hanging flat over the notch.
     """
     inner = side * layout.base_inner_y_mm
     outer = side * (layout.axis_to_end_mm + 1.0)
-    y0, y1 = sorted((inner, inner - side * ACCESS_DEPTH_MM))
     w0, w1 = sorted((inner, outer))
     connector = 0 if side > 0 else 2
-    far = layout.side_mm
     cutters = []
     for index, (x, z) in enumerate(layout.connector_holes_mm):
         r = holes.connector_hole(connector, index) / 2
@@ -237,9 +272,29 @@ def _access_bores(
         for e0, e1 in ears:
             if e1 <= x - ACCESS_RADIUS_MM or e0 >= x + ACCESS_RADIUS_MM:
                 continue
-            zs = (z - ACCESS_RADIUS_MM, far) if z > 0 else (-far, z + ACCESS_RADIUS_MM)
-            cutters.append(box((e0 - _EPS, e1 + _EPS), (y0 - _EPS, y1 + _EPS), zs))
+            cutters.append(prism_x(_notch_section(layout, side, z), e0 - _EPS, e1 + _EPS))
     return cutters
+
+
+def _notch_section(layout: ModuleLayout, side: float, z: float) -> CrossSection:
+    """The (y, z) outline of an ear's notch behind a base hole at height ``z``.
+
+    Room ``ACCESS_DEPTH_MM`` deep from the base's inner face from ``ACCESS_RADIUS_MM``
+    short of the hole's centre out to the ear's edge; beyond the room its ceiling
+    rises at 45° to the edge, so no layer of the ear hangs out flat over the notch.
+    """
+    inner = side * layout.base_inner_y_mm + side * _EPS
+    deep = side * (layout.base_inner_y_mm - ACCESS_DEPTH_MM)
+    edge = layout.side_mm / 2 + 0.5
+    start = abs(z) - ACCESS_RADIUS_MM
+    sign = 1.0 if z > 0 else -1.0
+    points = [
+        (inner, sign * start),
+        (deep, sign * start),
+        (deep - side * (edge - start), sign * edge),
+        (inner, sign * edge),
+    ]
+    return CrossSection.hull_points(points)
 
 
 def _base_room(
@@ -284,9 +339,18 @@ def _side_holes(
 
 
 def horn_outline(layout: ModuleLayout, horn: Horn, grow_mm: float = 0.0) -> CrossSection:
-    """The horn's top (disc plus arms) in (y, z), grown by ``grow_mm``."""
+    """The horn's top (disc plus arms) in (y, z), grown by ``grow_mm``.
+
+    A round horn (no arms) is a disc with two flats at z = ±``ROUND_HORN_FLAT`` × its
+    radius, so its pocket passes torque by shape.
+    """
     seg_top = layout.fit.segments(horn.top_radius_mm)
-    pieces = [circle(horn.top_radius_mm + grow_mm, (0.0, 0.0), seg_top)]
+    disc = circle(horn.top_radius_mm + grow_mm, (0.0, 0.0), seg_top)
+    if horn.arms == 0:
+        flat = ROUND_HORN_FLAT * horn.top_radius_mm + grow_mm
+        big = horn.top_radius_mm + grow_mm + 1.0
+        return disc ^ rectangle(-big, big, -flat, flat)
+    pieces = [disc]
     for angle in horn_arm_angles_deg(layout, horn):
         tip = (
             horn.arm_length_mm * math.cos(math.radians(angle)),

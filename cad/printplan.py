@@ -41,6 +41,7 @@ from hormodular.cad.geometry import to_trimesh
 from hormodular.cad.module import REPYModule
 from hormodular.cad.pcb import Pcb
 from hormodular.cad.plates import Placement, Plate, pack, plate_3mf, render_plate
+from hormodular.cad.printmass import printed_mass_g
 from hormodular.cad.servo import Servo
 from hormodular.cad.slicer import (
     Profile,
@@ -83,15 +84,19 @@ def robot_part_counts(robot: Any, servo: Servo) -> dict[str, int]:
 
 
 def part_meshes(module: REPYModule, names: list[str]) -> dict[str, tuple[trimesh.Trimesh, float]]:
-    """``name -> (mesh in print pose, CAD mass g)`` for ``lower`` / ``upper-<horn>``."""
+    """``name -> (mesh in print pose, CAD mass g)`` for ``lower`` / ``upper-<horn>``.
+
+    The CAD mass is :func:`hormodular.cad.printmass.printed_mass_g` of the part as
+    laid on the bed (perimeters, solid layers and infill as the profile slices them).
+    """
     meshes = {}
     for name in names:
         if name == "lower":
             solid, lower = module.lower(), True
         else:
             solid, lower = module.upper(name.removeprefix("upper-")), False
-        mesh = to_trimesh(print_pose(solid, base_at_negative_y=lower))
-        meshes[name] = (mesh, float(module.part_mass_g(solid)))
+        laid = print_pose(solid, base_at_negative_y=lower)
+        meshes[name] = (to_trimesh(laid), printed_mass_g(laid))
     return meshes
 
 
