@@ -373,7 +373,7 @@ def horn_outline(layout: ModuleLayout, horn: Horn, grow_mm: float = 0.0) -> Cros
 
 
 def horn_solid(layout: ModuleLayout, horn: Horn) -> Manifold:
-    """The horn itself, mounted on the shaft (for the assembly picture)."""
+    """The horn itself, mounted on the shaft (assembly pose; its bore on the shaft)."""
     seat = layout.horn_seat_x_mm
     hub = cylinder_x(
         horn.hub_radius_mm,
@@ -383,7 +383,16 @@ def horn_solid(layout: ModuleLayout, horn: Horn) -> Manifold:
         layout.fit.segments(horn.hub_radius_mm),
     )
     top = prism_x(horn_outline(layout, horn), seat, seat + horn.top_height_mm)
-    return hub + top
+    # The hub's splined bore sits on the shaft (modelled at the shaft's radius).
+    shaft = layout.servo
+    bore = cylinder_x(
+        shaft.shaft_radius_mm,
+        (0.0, 0.0),
+        seat - horn.hub_height_mm - _EPS,
+        layout.servo_top_x_mm + shaft.shaft_height_mm,
+        layout.fit.segments(shaft.shaft_radius_mm),
+    )
+    return (hub + top) - bore
 
 
 def servo_solid(layout: ModuleLayout) -> Manifold:

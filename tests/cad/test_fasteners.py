@@ -13,10 +13,12 @@ import math
 
 import numpy as np
 import pytest
-from manifold3d import CrossSection, Manifold
+from manifold3d import Manifold
 
 from hormodular.cad import REPYModule, build_parts, load_pcb, load_servo
 from hormodular.cad.parts import horn_solid
+
+from .solids import diameter, entry_solid
 
 #: ISO 888 preferred lengths (mm) of metric screws up to 30 mm, ISO 1478 of ST screws.
 ISO_888_LENGTHS = {3, 4, 5, 6, 8, 10, 12, 14, 16, 20, 25, 30}
@@ -41,54 +43,12 @@ ENTRY_KEYS = {
 SWEEP_DEG = range(-90, 91, 6)
 
 
-def _diameter(size: str) -> float:
-    return float(size.removeprefix("M").removeprefix("ST"))
-
-
 @pytest.fixture(scope="module", params=["futaba3003s", "towerpro-sg90"])
 def built(request, tmp_path_factory):
     servo = load_servo(request.param)
     module = REPYModule(servo)
     document = build_parts(servo, module.pcb, tmp_path_factory.mktemp(servo.name), module=module)
     return module, document
-
-
-def _cylinder(
-    start: np.ndarray, axis: np.ndarray, length: float, radius: float, sides=48, turn=0.0
-):
-    """A cylinder (or a hexagon prism, sides=6, turned by ``turn`` degrees) along ``axis``."""
-    section = CrossSection.circle(radius, sides).rotate(turn)
-    solid = Manifold.extrude(section, length)  # along +Z from z = 0
-    z = np.asarray(axis, float)
-    helper = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    matrix = np.column_stack([x, y, z, np.asarray(start, float)])
-    return solid.transform(matrix)
-
-
-def _solid(entry: dict, *, shank_radius: float | None = None, nut_turn: float = 0.0) -> Manifold:
-    """Head + washer + shank + nut of one parts.json entry, module frame."""
-    origin, axis = np.array(entry["origin_mm"]), np.array(entry["axis"])
-    head_h = entry["head_height_mm"]
-    radius = shank_radius if shank_radius is not None else _diameter(entry["size"]) / 2
-    pieces = [
-        _cylinder(origin - axis * head_h, axis, head_h, entry["head_diameter_mm"] / 2),
-        _cylinder(origin, axis, entry["length_mm"], radius),
-    ]
-    if entry["washer"] is not None:
-        washer = entry["washer"]
-        pieces.append(_cylinder(origin, axis, washer["thickness_mm"], washer["outer_mm"] / 2))
-    if entry["nut"] is not None:
-        nut = entry["nut"]
-        corner = nut["across_flats_mm"] / math.sqrt(3)
-        start = np.array(nut["origin_mm"])
-        pieces.append(_cylinder(start, axis, nut["height_mm"], corner, 6, nut_turn))
-    result = pieces[0]
-    for piece in pieces[1:]:
-        result = result + piece
-    return result
 
 
 def _module_box(module: REPYModule) -> Manifold:
@@ -128,7 +88,7 @@ def test_tab_screws_pass_the_servo_tab_holes(built):
     for entry in document["fasteners"]:
         if entry["name"].startswith("tab-"):
             # The servo's own tab hole (Futaba Ø4.5, SG90 Ø2.2) must pass the screw.
-            assert _diameter(entry["size"]) <= 2 * module.servo.hole_radius_mm
+            assert diameter(entry["size"]) <= 2 * module.servo.hole_radius_mm
             assert entry["nut"] is not None
 
 
@@ -136,7 +96,7 @@ def test_thread_engagement_rules_hold_from_the_entries_alone(built):
     module, document = built
     layout = module.layout
     for entry in document["fasteners"]:
-        name, d = entry["name"], _diameter(entry["size"])
+        name, d = entry["name"], diameter(entry["size"])
         axis = np.array(entry["axis"])
         tip = np.array(entry["origin_mm"]) + axis * entry["length_mm"]
         if entry["nut"] is not None:
@@ -174,7 +134,7 @@ def test_fastener_solids_swept_with_the_hinge_touch_no_other_part(built):
     box = _module_box(module)
     entries = document["fasteners"]
     turns = _nut_turns(module, entries)
-    solids = {e["name"]: _solid(e, nut_turn=turns[e["name"]]) ^ box for e in entries}
+    solids = {e["name"]: entry_solid(e, nut_turn=turns[e["name"]]) ^ box for e in entries}
     targets = {}
     for link, target in links.items():
         for other in entries:
@@ -201,8 +161,8 @@ def _own_shank_radius(entry: dict) -> float:
         # The thread cuts into its pilot; its core must fit the pilot hole.
         return ST_CORE_MM[entry["size"]] / 2 - 0.03
     if entry["name"] == "pivot":
-        return _diameter(entry["size"]) / 2 - 0.25  # threads into its tapped hole
-    return _diameter(entry["size"]) / 2 - 0.03
+        return diameter(entry["size"]) / 2 - 0.25  # threads into its tapped hole
+    return diameter(entry["size"]) / 2 - 0.03
 
 
 def _nut_turns(module: REPYModule, entries: list[dict]) -> dict[str, float]:
@@ -219,7 +179,7 @@ def _nut_turns(module: REPYModule, entries: list[dict]) -> dict[str, float]:
         if entry["nut"] is None:
             continue
         for turn in range(0, 60, 5):
-            solid = _solid(entry, shank_radius=_own_shank_radius(entry), nut_turn=turn) ^ box
+            solid = entry_solid(entry, shank_radius=_own_shank_radius(entry), nut_turn=turn) ^ box
             if (solid ^ own[entry["link"]]).volume() < 0.01:
                 turns[entry["name"]] = float(turn)
                 break
@@ -235,7 +195,7 @@ def test_fasteners_touch_only_their_own_holes_at_zero_angle(built):
     turns = _nut_turns(module, document["fasteners"])
     for entry in document["fasteners"]:
         solid = (
-            _solid(entry, shank_radius=_own_shank_radius(entry), nut_turn=turns[entry["name"]])
+            entry_solid(entry, shank_radius=_own_shank_radius(entry), nut_turn=turns[entry["name"]])
             ^ box
         )
         # Head, nut and washer only sit on faces; the shank only fills its own hole.
@@ -272,7 +232,7 @@ def test_the_sampled_sweep_finds_the_audit_s_colliding_connector_screw():
             "origin_mm": [inner, -15.0, -15.0],
         },
     }
-    solid = _solid(entry) ^ _module_box(module)
+    solid = entry_solid(entry) ^ _module_box(module)
     holder = module.lower() + module.servo_solid()
     hits = [a for a in SWEEP_DEG if (solid.rotate([float(a), 0, 0]) ^ holder).volume() > 1e-3]
     assert hits and min(abs(a) for a in hits) < 30
