@@ -91,15 +91,21 @@ def require_printable(part: str, report: MeshReport, *, print_bbox_mm: tuple[flo
 
 
 def require_servo_fit(
-    lower: Manifold, servo: Manifold, grown_body: Manifold, *, clearance_mm: float
+    lower: Manifold,
+    cavity: Manifold,
+    servo: Manifold,
+    grown_body: Manifold,
+    *,
+    clearance_mm: float,
 ) -> dict[str, float]:
     """Check the servo against the lower part; return the measured overlaps (mm³).
 
-    ``servo`` (body, tabs, shaft) may only touch the lower part; ``grown_body`` is the
-    body box grown by just under the stated clearance and must still fit its cavity.
+    ``servo`` (body, tabs, shaft) may only touch the lower part (its locating ribs
+    included); ``grown_body`` is the body box grown by just under the stated
+    clearance and must still fit ``cavity`` (the lower part without the ribs).
     """
     overlap = float((lower ^ servo).volume())
-    grown_overlap = float((lower ^ grown_body).volume())
+    grown_overlap = float((cavity ^ grown_body).volume())
     if overlap > 1e-3:
         raise PrintabilityError(
             f"servo intersects the lower part ({overlap:.3f} mm³)",

@@ -108,6 +108,7 @@ def build_parts(
     fit = module.fit
     fit_report = require_servo_fit(
         module.lower(),
+        parts.lower_half(module.layout, module.fastener_plan.holes, locating=False),
         module.servo_solid(),
         parts.servo_body_box(
             module.layout,

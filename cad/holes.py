@@ -43,13 +43,20 @@ class HolePlan:
 
 
 def default_hole_plan(layout: ModuleLayout) -> HolePlan:
-    """Clearance holes everywhere; the pivot counterbore of the layout's pivot screw."""
+    """Clearance holes everywhere; the pivot counterbore of the layout's pivot screw.
+
+    The pivot's shank runs in its bearing (``Fit.pivot_clearance_mm``, a running fit
+    smaller than ``Fit.fastener_gap_mm``), so the bearing is measured opened to the
+    fastener gap (plus 0.05 mm for the polygons' facets): the rest of the pivot screw
+    keeps the full gap.
+    """
     fit = layout.fit
+    bearing = max(fit.pivot_clearance_mm, fit.fastener_gap_mm + 0.05)
     return HolePlan(
         connector_hole_mm=fit.clearance_diameter(CONNECTOR_SCREW_MM),
         pivot_tap_mm=fit.pivot_screw_diameter_mm - 2 * fit.pivot_grip_mm,
         pivot_recess_diameter_mm=fit.pivot_head_diameter_mm + 2 * fit.head_clearance_mm,
         pivot_recess_depth_mm=fit.pivot_head_height_mm + fit.head_recess_mm,
-        pivot_bearing_mm=fit.pivot_screw_diameter_mm + 2 * fit.pivot_clearance_mm,
+        pivot_bearing_mm=fit.pivot_screw_diameter_mm + 2 * bearing,
         tab_slot_radius_mm=layout.servo.hole_radius_mm,
     )

@@ -67,9 +67,12 @@ class Fit:
         head_recess_mm: how far below the face a sunk head's top stays.
         fastener_gap_mm: smallest gap a fastener must keep from every part but its
             own hole, over the whole joint range.
+        neighbour_clearance_mm: least gap between a module screwed onto a side
+            connector and this module's lower half over the whole joint range.
         shaft_slot_clearance_mm: the servo shaft to the slot in the horn ear it
             passes while the upper half slides on (per side).
-        pivot_clearance_mm: pivot screw to its bearing hole in the lower ear.
+        pivot_clearance_mm: pivot screw to its bearing hole in the lower ear (radial;
+            it sets how far the hinge may sit off the servo shaft's axis, ≤ 0.1 mm).
         pivot_grip_mm: how much smaller than the screw the hole it threads into is.
         pivot_screw_diameter_mm, pivot_head_diameter_mm, pivot_head_height_mm: the
             largest pivot ("fake axis") screw the layout makes room for (ISO 7380 M3
@@ -89,7 +92,8 @@ class Fit:
     head_recess_mm: float = 0.2
     fastener_gap_mm: float = 0.2
     shaft_slot_clearance_mm: float = 0.3
-    pivot_clearance_mm: float = 0.5
+    neighbour_clearance_mm: float = 0.5
+    pivot_clearance_mm: float = 0.1
     pivot_grip_mm: float = 0.2
     pivot_screw_diameter_mm: float = 3.0
     pivot_head_diameter_mm: float = 5.7

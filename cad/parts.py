@@ -102,8 +102,14 @@ def _ear_section(layout: ModuleLayout, *, upper: bool, segments: int | None = No
     return CrossSection.batch_hull([band, circle(radius, (0.0, 0.0), seg)])
 
 
-def lower_half(layout: ModuleLayout, holes: HolePlan | None = None) -> Manifold:
-    """The lower part: back base, pivot bearing ear and the ear the servo tabs screw to."""
+def lower_half(
+    layout: ModuleLayout, holes: HolePlan | None = None, *, locating: bool = True
+) -> Manifold:
+    """The lower part: back base, pivot bearing ear and the ear the servo tabs screw to.
+
+    ``locating=False`` leaves out the ribs that locate the servo in its cavity (to
+    check the cavity's clearance itself).
+    """
     fit = layout.fit
     holes = holes or default_hole_plan(layout)
     a = layout.axis_to_end_mm
@@ -132,12 +138,43 @@ def lower_half(layout: ModuleLayout, holes: HolePlan | None = None) -> Manifold:
     )
     mount = prism_x(ear, *layout.mount_ear_x_mm)
     mount = subtract(mount, _servo_opening(layout, holes.tab_slot_radius_mm))
+    if locating:
+        mount = union([mount, *_locating_ribs(layout)])
     ear_ranges = [layout.lower_pivot_ear_x_mm, layout.mount_ear_x_mm]
     ears = subtract(
         union([pivot, mount]),
         [*_access_bores(layout, -1.0, holes, ear_ranges), *_base_room(layout, 1.0, ear_ranges)],
     )
-    return union([base, ears]) ^ envelope(layout)
+    return subtract(union([base, ears]) ^ envelope(layout), _neighbour_room(layout))
+
+
+def neighbour_radius_mm(layout: ModuleLayout) -> float:
+    """Farthest reach from the hinge axis of a side neighbour's back base (its corners)."""
+    half, r = layout.side_mm / 2, layout.base_corner_radius_mm
+    return (half - r) * math.sqrt(2.0) + r
+
+
+def _neighbour_room(layout: ModuleLayout) -> list[Manifold]:
+    """Where a module screwed onto a side connector turns past the lower half.
+
+    A side neighbour's back base lies on the right or left face and turns with the
+    upper half about the hinge; its corners reach :func:`neighbour_radius_mm` from
+    the axis. The lower base, as wide as the module, reaches past the side faces
+    (Futaba: 0.7 mm) or up to them (SG90): where that radius plus
+    ``Fit.neighbour_clearance_mm`` reaches into it, it is cut back to that clearance
+    from each face (a square-cornered notch round the reach, so no knife edge).
+    """
+    gap = layout.fit.neighbour_clearance_mm
+    reach = neighbour_radius_mm(layout) + gap + 0.05  # 0.05: the polygons' facets
+    inner = layout.base_inner_y_mm
+    if reach <= inner:
+        return []
+    zc = math.sqrt(reach**2 - inner**2)
+    far = layout.side_mm
+    ys, zs = (-reach, -inner + 1.0), (-zc, zc)
+    right = layout.side_connector_offset_mm - gap
+    left = layout.pivot_face_x_mm + gap
+    return [box((right, far), ys, zs), box((-far, left), ys, zs)]
 
 
 def _servo_opening(layout: ModuleLayout, slot_radius_mm: float) -> list[Manifold]:
@@ -167,6 +204,51 @@ def _servo_opening(layout: ModuleLayout, slot_radius_mm: float) -> list[Manifold
         joined = [circle(r, c, seg) for y, z in near for c in ((y, z), (cy1, z))]
         cutters.append(prism_x(CrossSection.batch_hull(joined), x0, x1))
     return cutters
+
+
+def _locating_ribs(layout: ModuleLayout) -> list[Manifold]:
+    """Ribs in the mount ear's cavity that put the servo's shaft on the hinge axis.
+
+    The cavity keeps its clearance (``Fit.servo_width_clearance_mm``,
+    ``servo_length_clearance_mm``) for the servo to go in; these ribs, running through
+    the ear along X, reach exactly to the nominal servo body, so it sits centred
+    across (two ribs on each side wall, a trapezoid 2 mm wide at the wall, 1 mm at the
+    tip) and against the lower base along Y (its far tab rests on the base; a 45°
+    gusset in each near corner of the cavity stops the body's near end). Printed
+    holes come out a little small, so the ribs grip: they are crush ribs.
+    """
+    fit = layout.fit
+    servo = layout.servo
+    y0, y1 = layout.servo_y_range_mm()
+    half = servo.body_width_mm / 2
+    w = half + fit.servo_width_clearance_mm
+    cy1 = y1 + fit.servo_length_clearance_mm
+    x0, x1 = layout.mount_ear_x_mm
+    ribs = []
+    for yc in (y0 + 0.25 * (y1 - y0), y0 + 0.75 * (y1 - y0)):
+        for sign in (-1.0, 1.0):
+            rib = CrossSection.hull_points(
+                [
+                    (yc - 1.0, sign * (w + _EPS)),
+                    (yc + 1.0, sign * (w + _EPS)),
+                    (yc + 0.5, sign * half),
+                    (yc - 0.5, sign * half),
+                ]
+            )
+            ribs.append(prism_x(rib, x0, x1))
+    if fit.servo_length_clearance_mm > 0:
+        stop = fit.servo_length_clearance_mm
+        for sign in (-1.0, 1.0):
+            gusset = CrossSection.hull_points(
+                [
+                    (cy1 + _EPS, sign * (w - 2.0 - stop)),
+                    (y1, sign * (w - 2.0)),
+                    (y1, sign * (w + _EPS)),
+                    (cy1 + _EPS, sign * (w + _EPS)),
+                ]
+            )
+            ribs.append(prism_x(gusset, x0, x1))
+    return ribs
 
 
 def upper_half(layout: ModuleLayout, horn: Horn, holes: HolePlan | None = None) -> Manifold:

@@ -72,42 +72,70 @@ def render_module(
 
 
 def exploded_meshes(module: REPYModule) -> list[tuple[object, str]]:
-    """Meshes of an exploded view: halves, servo, horn and every fastener, pulled apart.
+    """Meshes of an exploded view drawn from the assembly sequence, every fastener in it.
 
-    The servo is lifted out of its cavity (+Z), the upper half with its horn drawn
-    off along +Y; each screw is drawn back out of its hole along its axis and each nut
-    pushed off its end, both moved with the link they belong to.
+    Each part of :func:`hormodular.cad.assembly.assembly_sequence` is drawn back along
+    its insertion path by its travel, carried with the part it goes into (the tab
+    screws with the servo, the horn and the pivot screw with the upper half); the
+    connector screws are drawn out of their holes along their axes with their link,
+    their nuts pushed off the ends.
     """
     import numpy as np
 
+    from hormodular.cad.assembly import assembly_sequence
     from hormodular.cad.fasteners import fastener_prisms, prism_solid
     from hormodular.cad.geometry import to_trimesh, union
 
-    side, length = module.cross_section_mm, module.length_mm
-    shift = {"lower": np.zeros(3), "upper": np.array([0.0, 0.75 * length, 0.0])}
-    servo = module.servo_placeholder()
-    servo.apply_translation([0.0, 0.0, 1.1 * side])
-    upper, horn = module.upper_mesh(), module.horn_mesh()
-    upper.apply_translation(shift["upper"])
-    horn.apply_translation(shift["upper"] + np.array([2.5 * side / 5, 0.0, 0.0]))
-    meshes = [
-        (module.lower_mesh(), LOWER_COLOUR),
-        (servo, SERVO_COLOUR),
-        (upper, UPPER_COLOUR),
-        (horn, HORN_COLOUR),
-    ]
-    for fastener in module.fasteners():
+    fasteners = {f.name: f for f in module.fasteners()}
+    horn = module.servo.horns[0].name
+    meshes: list[tuple[object, str]] = [(module.lower_mesh(), LOWER_COLOUR)]
+    offsets: dict[str, np.ndarray] = {"lower": np.zeros(3)}
+    for step in assembly_sequence(module, horn):
+        for move in step.moves:
+            carrier = "lower"
+            if move.part == f"horn-{horn}" or move.part == "pivot":
+                carrier = f"upper-{horn}"
+            elif move.kind == "screw":
+                carrier = "servo"
+            offset = offsets[carrier] - np.asarray(move.direction) * move.travel_mm
+            offsets[move.part] = offset
+            if move.kind == "part":
+                mesh, colour = _part_mesh(module, move.part, horn)
+            else:
+                fastener = fasteners[move.fastener or ""]
+                pieces = fastener_prisms(fastener)
+                nut = pieces.pop() if fastener.nut is not None else None
+                if move.kind == "nut":
+                    assert nut is not None
+                    mesh, colour = to_trimesh(prism_solid(nut, 16)), NUT_COLOUR
+                else:
+                    mesh, colour = (
+                        to_trimesh(union([prism_solid(p, 16) for p in pieces])),
+                        SCREW_COLOUR,
+                    )
+            mesh.apply_translation(offset)
+            meshes.append((mesh, colour))
+    link_offset = {"lower": offsets["lower"], "upper": offsets[f"upper-{horn}"]}
+    for fastener in fasteners.values():
+        if fastener.connector is None:
+            continue
         axis = np.asarray(fastener.axis)
-        base = shift[fastener.link]
-        if fastener.role == "servo tab":
-            base = base + np.array([0.0, 0.0, 1.1 * side])  # with the servo it holds
         pieces = fastener_prisms(fastener)
         nut = pieces.pop() if fastener.nut is not None else None
         screw = to_trimesh(union([prism_solid(p, 16) for p in pieces]))
-        screw.apply_translation(base - axis * SCREW_PULL_MM)
+        screw.apply_translation(link_offset[fastener.link] - axis * SCREW_PULL_MM)
         meshes.append((screw, SCREW_COLOUR))
         if nut is not None:
             nut_mesh = to_trimesh(prism_solid(nut, 16))
-            nut_mesh.apply_translation(base + axis * NUT_PULL_MM)
+            nut_mesh.apply_translation(link_offset[fastener.link] + axis * NUT_PULL_MM)
             meshes.append((nut_mesh, NUT_COLOUR))
     return meshes
+
+
+def _part_mesh(module: REPYModule, part: str, horn: str) -> tuple[object, str]:
+    """The mesh and colour of a non-fastener part of the assembly sequence."""
+    if part == "servo":
+        return module.servo_placeholder(), SERVO_COLOUR
+    if part == f"horn-{horn}":
+        return module.horn_mesh(horn), HORN_COLOUR
+    return module.upper_mesh(horn), UPPER_COLOUR

@@ -14,8 +14,6 @@ import pytest
 import trimesh
 from manifold3d import Manifold
 
-from hormodular.cad import REPYModule, build_parts, load_servo
-
 from .solids import diameter, entry_solid, mesh_solid, nut_solid
 
 #: Sweep step (mm): half the 1.2 mm thinnest wall.
@@ -29,12 +27,10 @@ CORE_MM = {"M2": 1.567, "M2.5": 1.960, "M3": 2.387, "ST2.2": 1.63, "ST2.9": 2.18
 NUT_TURNS = (0.0, 30.0, 15.0, 45.0)
 
 
-@pytest.fixture(scope="module", params=["futaba3003s", "towerpro-sg90"])
-def built(request, tmp_path_factory):
-    servo = load_servo(request.param)
-    module = REPYModule(servo)
-    out = tmp_path_factory.mktemp(f"assembly-{servo.name}")
-    return out, build_parts(servo, module.pcb, out, module=module)
+@pytest.fixture
+def built(module_build):
+    _, out, document = module_build
+    return out, document
 
 
 def _blocked(solid: Manifold, direction: np.ndarray, travel: float, placed: list[Manifold]):

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from manifold3d import Manifold
 
-from hormodular.cad import REPYModule, build_parts, load_pcb, load_servo
+from hormodular.cad import REPYModule, load_pcb, load_servo
 from hormodular.cad.parts import horn_solid
 
 from .solids import diameter, entry_solid
@@ -43,11 +43,9 @@ ENTRY_KEYS = {
 SWEEP_DEG = range(-90, 91, 6)
 
 
-@pytest.fixture(scope="module", params=["futaba3003s", "towerpro-sg90"])
-def built(request, tmp_path_factory):
-    servo = load_servo(request.param)
-    module = REPYModule(servo)
-    document = build_parts(servo, module.pcb, tmp_path_factory.mktemp(servo.name), module=module)
+@pytest.fixture
+def built(module_build):
+    module, _, document = module_build
     return module, document
 
 
@@ -151,7 +149,8 @@ def test_fastener_solids_swept_with_the_hinge_touch_no_other_part(built):
             moved = solid.rotate([turn, 0.0, 0.0])
             overlap = (moved ^ others).volume()
             assert overlap < 1e-3, (entry["name"], angle, overlap)
-            worst = min(worst, moved.min_gap(others, 1.0))
+            if entry["name"] != "pivot":  # the pivot's shank runs in its bearing
+                worst = min(worst, moved.min_gap(others, 1.0))
     # The planner demands 0.2 mm over the continuous sweep; sampled it is at least that.
     assert worst >= 0.2 - 1e-3
 

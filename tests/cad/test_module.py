@@ -113,10 +113,18 @@ def test_servo_fit_check_fails_when_the_body_is_too_big(futaba):
     ok = servo_body_box(
         futaba.layout, (fit.servo_width_clearance_mm - 0.02, fit.servo_length_clearance_mm - 0.02)
     )
-    require_servo_fit(futaba.lower(), futaba.servo_solid(), ok, clearance_mm=0.25)
+    cavity = _cavity(futaba)
+    require_servo_fit(futaba.lower(), cavity, futaba.servo_solid(), ok, clearance_mm=0.25)
     too_big = servo_body_box(futaba.layout, (fit.servo_width_clearance_mm + 0.3, 0.0))
     with pytest.raises(PrintabilityError, match="clearance"):
-        require_servo_fit(futaba.lower(), futaba.servo_solid(), too_big, clearance_mm=0.55)
+        require_servo_fit(futaba.lower(), cavity, futaba.servo_solid(), too_big, clearance_mm=0.55)
+
+
+def _cavity(module: REPYModule):
+    """The lower half without its locating ribs (the cavity's own clearance)."""
+    from hormodular.cad.parts import lower_half
+
+    return lower_half(module.layout, module.fastener_plan.holes, locating=False)
 
 
 def test_wall_measurement_on_known_solids():
@@ -294,7 +302,7 @@ def test_fit_tolerances_are_parameters():
     assert loose.lower().volume() < tight.lower().volume()
     assert loose.layout.half_width_mm - tight.layout.half_width_mm == pytest.approx(0.15)
     body = servo_body_box(loose.layout, (0.58, 0.48))
-    require_servo_fit(loose.lower(), loose.servo_solid(), body, clearance_mm=0.48)
+    require_servo_fit(loose.lower(), _cavity(loose), loose.servo_solid(), body, clearance_mm=0.48)
     with pytest.raises(CadError) as caught:
         Fit(ear_clearance_mm=-0.1)
     assert caught.value.field == "ear_clearance_mm"
