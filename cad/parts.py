@@ -25,6 +25,7 @@ from hormodular.cad.geometry import (
 )
 from hormodular.cad.holes import HolePlan, default_hole_plan
 from hormodular.cad.layout import (
+    MIN_WALL_MM,
     ModuleLayout,
     horn_arm_angles_deg,
 )
@@ -171,6 +172,8 @@ def _neighbour_room(layout: ModuleLayout) -> list[Manifold]:
         return []
     zc = math.sqrt(reach**2 - inner**2)
     far = layout.side_mm
+    if layout.side_mm / 2 - zc < layout.base_corner_radius_mm + MIN_WALL_MM:
+        zc = far  # the notch would leave a sliver at the base's rounded corner
     ys, zs = (-reach, -inner + 1.0), (-zc, zc)
     right = layout.side_connector_offset_mm - gap
     left = layout.pivot_face_x_mm + gap
