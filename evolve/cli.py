@@ -73,8 +73,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_execution(compare)
     compare.set_defaults(func=_compare)
 
-    if module_exists("hormodular.evolve.servicecli"):  # the HTTP service's ``serve`` command
-        from hormodular.evolve.servicecli import register_service
+    if module_exists("hormodular.evolve.service.cli"):  # the HTTP service's ``serve`` command
+        from hormodular.evolve.service.cli import register_service
 
         register_service(commands)
 

@@ -14,8 +14,7 @@ import threading
 from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
-from hormodular.evolve.executor import Executor
-from hormodular.evolve.scheduler import RunInterrupted, WorkerCrashError
+from hormodular.evolve.executor import Executor, RunInterrupted, WorkerCrashError
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -39,7 +38,7 @@ class RayExecutor(Executor):
             single-node cluster in this process.
         workers: evaluations in flight reported to the engine; default = the cluster's CPUs.
         max_retries: times one evaluation is submitted again after losing its worker or node
-            (then :class:`~hormodular.evolve.scheduler.WorkerCrashError`).
+            (then :class:`~hormodular.evolve.executor.WorkerCrashError`).
         init_options: extra keyword arguments of ``ray.init`` (e.g. ``_temp_dir``).
     """
 

@@ -161,7 +161,7 @@ def test_ray_map_keeps_order_and_cancels(ray_head: RayHead) -> None:
     import math
     import threading
 
-    from hormodular.evolve.scheduler import RunInterrupted
+    from hormodular.evolve.executor import RunInterrupted
 
     executor = RayExecutor(ray_head.address)
     try:

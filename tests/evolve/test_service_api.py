@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 
-from hormodular.evolve.service import ServiceSettings, create_app
+from hormodular.evolve.service.app import ServiceSettings, create_app
 
 from .test_store import PostgresCluster, postgres_cluster  # noqa: F401 - session fixture
 
@@ -246,7 +246,7 @@ def test_docs_page_loads_every_asset_from_the_service(client: TestClient) -> Non
 
 
 def test_best_gait_rows_give_module_ids_as_integers(client: TestClient) -> None:
-    from hormodular.evolve.service import BestOut
+    from hormodular.evolve.service.app import BestOut
 
     best = BestOut.model_validate(
         {

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from hormodular.evolve.servicecli import is_loopback, main, register_service, settings_from_args
+from hormodular.evolve.service.cli import is_loopback, main, register_service, settings_from_args
 
 from .test_service_runs import ServiceProcess
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from hormodular.evolve.servicecli import register_service
+from hormodular.evolve.service.cli import register_service
 
 from .test_service_runs import ServiceProcess
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from hormodular.evolve.scheduler import ResilientProcessPool, RunInterrupted, WorkerCrashError
+from hormodular.evolve.executor import ResilientProcessPool, RunInterrupted, WorkerCrashError
 
 
 def square(value: int) -> int:

@@ -20,7 +20,8 @@ from typing import Any
 import httpx
 import pytest
 
-from hormodular.evolve.store import RUNNING, SqlRunStore
+from hormodular.evolve.service.sqlstore import SqlRunStore
+from hormodular.evolve.service.store import RUNNING
 
 from .test_store import PostgresCluster, postgres_cluster  # noqa: F401 - fixture
 

@@ -14,15 +14,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hormodular.evolve.executor import ResilientProcessPool
 from hormodular.evolve.fitness import EvaluationTask
 from hormodular.evolve.runner import Evolution, RunSpec
-from hormodular.evolve.scheduler import (
-    ResilientProcessPool,
+from hormodular.evolve.service.scheduler import (
     Scheduler,
     WithRobotFile,
     materialise_robot,
 )
-from hormodular.evolve.store import CANCELLED, DONE, QUEUED, RUNNING, SqlRunStore
+from hormodular.evolve.service.sqlstore import SqlRunStore
+from hormodular.evolve.service.store import CANCELLED, DONE, QUEUED, RUNNING
 
 
 def negative_sphere(task: EvaluationTask) -> float:

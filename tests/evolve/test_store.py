@@ -17,16 +17,16 @@ from pathlib import Path
 
 import pytest
 
-from hormodular.evolve.store import (
+from hormodular.evolve.service.sqlstore import SqlRunStore, normalise_database_url
+from hormodular.evolve.service.store import (
     CANCELLED,
     DONE,
     QUEUED,
     RUNNING,
     GenerationRow,
-    SqlRunStore,
+    RunStore,
     StoreError,
     new_owner_id,
-    normalise_database_url,
 )
 
 POSTGRES_BIN = Path("/usr/lib/postgresql/15/bin")
@@ -122,20 +122,14 @@ _database_counter = iter(range(1_000_000))
 
 
 @pytest.fixture(params=["sqlite", "postgresql"])
-def database_url(
-    request: pytest.FixtureRequest, tmp_path: Path
-) -> str:  # the store contract runs on both
-    """An empty database of each backend."""
+def store(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[RunStore]:
+    """An empty store of each implementation (the contract runs on all of them)."""
+    opened: RunStore
     if request.param == "sqlite":
-        return f"sqlite:///{tmp_path / 'runs.db'}"
-    cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
-    return cluster.create_database(f"test_{next(_database_counter)}")
-
-
-@pytest.fixture
-def store(database_url: str) -> Iterator[SqlRunStore]:
-    """A store on an empty database."""
-    opened = SqlRunStore(database_url)
+        opened = SqlRunStore(f"sqlite:///{tmp_path / 'runs.db'}")
+    else:
+        cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
+        opened = SqlRunStore(cluster.create_database(f"test_{next(_database_counter)}"))
     yield opened
     opened.close()
 
@@ -153,7 +147,7 @@ def generation(number: int, best: float, mean: float) -> GenerationRow:
     )
 
 
-def test_create_get_and_list(store: SqlRunStore) -> None:
+def test_create_get_and_list(store: RunStore) -> None:
     first = store.create_run(SPEC, robot_name="MultiDof-7-tripod")
     second = store.create_run({**SPEC, "seed": 2}, robot_name="upload", robot_file="name: x\n")
     assert first.status == QUEUED and first.generation == 0 and first.best_speed_cm_s is None
@@ -165,7 +159,7 @@ def test_create_get_and_list(store: SqlRunStore) -> None:
     assert store.get_run(second.id).spec["seed"] == 2
 
 
-def test_claim_commit_finish(store: SqlRunStore) -> None:
+def test_claim_commit_finish(store: RunStore) -> None:
     run = store.create_run(SPEC, robot_name="MultiDof-7-tripod")
     owner = new_owner_id()
     claimed = store.claim_next(owner, lease_s=30)
@@ -204,7 +198,7 @@ def test_claim_commit_finish(store: SqlRunStore) -> None:
     assert store.get_run(run.id).status == DONE and store.get_run(run.id).finished_at
 
 
-def test_retried_evaluations_add_up(store: SqlRunStore) -> None:
+def test_retried_evaluations_add_up(store: RunStore) -> None:
     run = store.create_run(SPEC, robot_name="MultiDof-7-tripod")
     owner = new_owner_id()
     store.claim_next(owner, lease_s=30)
@@ -237,7 +231,7 @@ def test_database_of_an_older_version_gains_the_new_column(tmp_path: Path) -> No
     assert "retried_evaluations" in columns
 
 
-def test_failed_scores_are_stored_as_null(store: SqlRunStore) -> None:
+def test_failed_scores_are_stored_as_null(store: RunStore) -> None:
     run = store.create_run(SPEC, robot_name="r")
     owner = new_owner_id()
     store.claim_next(owner, lease_s=30)
@@ -250,7 +244,7 @@ def test_failed_scores_are_stored_as_null(store: SqlRunStore) -> None:
     assert math.isnan(store.state(run.id)["fitness"][0])  # the state keeps NaN exactly
 
 
-def test_stale_or_dead_owner_is_reclaimed(store: SqlRunStore) -> None:
+def test_stale_or_dead_owner_is_reclaimed(store: RunStore) -> None:
     run = store.create_run(SPEC, robot_name="r")
     # A process id that cannot exist on this host: the owner is a dead service.
     dead = f"{socket.gethostname()}:999999999:deadbeef"
@@ -266,7 +260,7 @@ def test_stale_or_dead_owner_is_reclaimed(store: SqlRunStore) -> None:
     assert store.claim_next(heir, lease_s=0.01).id == other.id
 
 
-def test_cancel_and_release(store: SqlRunStore) -> None:
+def test_cancel_and_release(store: RunStore) -> None:
     queued = store.create_run(SPEC, robot_name="r")
     running = store.create_run(SPEC, robot_name="r")
     assert store.request_cancel(queued.id).status == CANCELLED
@@ -283,7 +277,7 @@ def test_cancel_and_release(store: SqlRunStore) -> None:
     assert store.count_by_status()[CANCELLED] == 2
 
 
-def test_concurrent_writers_never_lock(store: SqlRunStore) -> None:
+def test_concurrent_writers_never_lock(store: RunStore) -> None:
     """Eight threads commit generations of their own runs at once (SQLite WAL + IMMEDIATE)."""
     owner = new_owner_id()
     runs = [store.create_run(SPEC, robot_name="r") for _ in range(8)]
@@ -331,7 +325,7 @@ def test_database_urls() -> None:
         normalise_database_url("::::")
 
 
-def test_concurrent_claims_take_distinct_runs(store: SqlRunStore) -> None:
+def test_concurrent_claims_take_distinct_runs(store: RunStore) -> None:
     """Four service processes claiming at once never get the same run."""
     runs = {store.create_run(SPEC, robot_name="r").id for _ in range(4)}
     claimed: list[str | None] = []

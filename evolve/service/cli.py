@@ -77,8 +77,8 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
     Raises:
         ServiceError: naming the option at fault.
     """
-    from hormodular.evolve.service import ServiceError, ServiceSettings
-    from hormodular.evolve.store import default_database_url, normalise_database_url
+    from hormodular.evolve.service.app import ServiceError, ServiceSettings
+    from hormodular.evolve.service.sqlstore import default_database_url, normalise_database_url
 
     if not is_loopback(args.host) and not args.token:
         raise ServiceError(
@@ -124,7 +124,7 @@ def serve(args: argparse.Namespace) -> int:
 
     import uvicorn
 
-    from hormodular.evolve.service import ServiceError, create_app
+    from hormodular.evolve.service.app import ServiceError, create_app
 
     family = socket.AF_INET6 if ":" in args.host else socket.AF_INET
     # proto=IPPROTO_TCP matters: asyncio only turns Nagle off (TCP_NODELAY) on sockets that
@@ -153,7 +153,7 @@ def serve(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m hormodular.evolve.servicecli serve ...``: the same command, standalone."""
+    """``python -m hormodular.evolve.service.cli serve ...``: the same command, standalone."""
     parser = argparse.ArgumentParser(prog="hormodular evolve")
     register_service(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)

@@ -2,7 +2,7 @@
 
 Threads, not the event loop, drive the runs: each active run has one thread that asks the
 optimiser, hands the batch to a shared executor (worker processes or a Ray cluster) and commits
-the generation through the :class:`~hormodular.evolve.store.RunStore`. The threads only wait
+the generation through the :class:`~hormodular.evolve.service.store.RunStore`. The threads only wait
 on the executor, so the HTTP event loop stays free.
 """
 
@@ -11,14 +11,10 @@ from __future__ import annotations
 import hashlib
 import logging
 import math
-import multiprocessing
-import os
 import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterable
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
@@ -26,10 +22,10 @@ from typing import Any, TypeVar
 import numpy as np
 
 from hormodular.errors import HormodularError
-from hormodular.evolve.executor import Executor, default_workers, exit_with_parent
+from hormodular.evolve.executor import Executor, RunInterrupted, WorkerCrashError
 from hormodular.evolve.fitness import EvaluationTask, evaluate_task
 from hormodular.evolve.runner import Evolution, RunSpec
-from hormodular.evolve.store import (
+from hormodular.evolve.service.store import (
     CANCELLED,
     DONE,
     FAILED,
@@ -50,161 +46,6 @@ TRAJECTORY_POINTS = 200
 REPLAY_FPS = 12.5
 
 
-class RunInterrupted(Exception):
-    """An evaluation batch was abandoned because its run was cancelled or the service stops."""
-
-
-class WorkerCrashError(RuntimeError):
-    """Worker processes kept dying on the same batch; the run is failed, not retried forever."""
-
-
-#: Niceness added to evaluation workers: the service process keeps priority, so the API
-#: answers quickly while the workers saturate every core.
-WORKER_NICENESS = 10
-
-
-def _prepare_worker() -> None:
-    """Worker initialiser: die with the service, give it the CPU first, import the simulator."""
-    exit_with_parent()
-    try:
-        os.nice(WORKER_NICENESS)
-    except OSError:  # pragma: no cover - not permitted on this system
-        pass
-    try:  # seconds of imports, paid at start-up rather than by the first evaluation
-        import hormodular.evolve.fitness
-        import hormodular.sim  # noqa: F401
-    except ImportError:  # pragma: no cover - the first evaluation reports it
-        pass
-
-
-def _started() -> bool:
-    """A task that only makes a worker process exist."""
-    return True
-
-
-class ResilientProcessPool(Executor):
-    """A pool of spawned worker processes shared by every run of the service.
-
-    A worker that dies (segfault, OOM kill, ``kill -9``) breaks a
-    :class:`~concurrent.futures.ProcessPoolExecutor`; this pool then starts a fresh one and
-    resubmits the evaluations that had not returned, up to ``max_attempts`` times per batch.
-    Evaluations are pure functions of their task, so a retried batch gives the same results.
-
-    Thread-safe (unlike the engine's ``LocalExecutor``): several run threads map at once and
-    share the ``workers`` processes.
-
-    Args:
-        workers: number of processes; ``None`` = usable cores.
-        max_attempts: pools one batch may break before :class:`WorkerCrashError`.
-    """
-
-    def __init__(self, workers: int | None = None, *, max_attempts: int = 4) -> None:
-        self.workers = int(workers or default_workers())
-        self.max_attempts = max_attempts
-        self.replacements = 0
-        self._context: Any = multiprocessing.get_context("spawn")
-        self._lock = threading.Lock()
-        self._epoch = 0
-        self._pool: ProcessPoolExecutor | None = None
-        self._closed = False
-
-    def _current(self) -> tuple[ProcessPoolExecutor, int]:
-        with self._lock:
-            if self._closed:
-                raise RunInterrupted("the worker pool is closed")
-            if self._pool is None:
-                self._pool = ProcessPoolExecutor(
-                    self.workers, mp_context=self._context, initializer=_prepare_worker
-                )
-            return self._pool, self._epoch
-
-    def _replace(self, epoch: int) -> None:
-        with self._lock:
-            if epoch != self._epoch or self._pool is None:
-                return  # another thread already replaced the broken pool
-            broken, self._pool = self._pool, None
-            self._epoch += 1
-            self.replacements += 1
-        broken.shutdown(wait=False, cancel_futures=True)
-        log.warning("a worker process died; started a new pool (replacement %d)", self.replacements)
-
-    def map(
-        self,
-        fn: Callable[[T], R],
-        items: Iterable[T],
-        *,
-        cancel: threading.Event | None = None,
-        on_retry: Callable[[int], None] | None = None,
-    ) -> list[R]:
-        """``[fn(item) for item in items]`` in the workers; retried when a worker dies.
-
-        ``on_retry(n)`` is told how many evaluations are resubmitted after each loss.
-
-        Raises:
-            RunInterrupted: ``cancel`` was set (pending evaluations are dropped).
-            WorkerCrashError: the pool broke ``max_attempts`` times on this batch.
-        """
-        batch = list(items)
-        results: dict[int, R] = {}
-        attempts = 0
-        while len(results) < len(batch):
-            pool, epoch = self._current()
-            futures: dict[Future[R], int] = {}
-            try:
-                for index, item in enumerate(batch):
-                    if index not in results:
-                        futures[pool.submit(fn, item)] = index
-                pending = set(futures)
-                while pending:
-                    done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-                    for future in done:
-                        results[futures[future]] = future.result()
-                    if cancel is not None and cancel.is_set():
-                        for future in pending:
-                            future.cancel()
-                        raise RunInterrupted("evaluations abandoned")
-            except BrokenProcessPool:
-                attempts += 1
-                if attempts >= self.max_attempts:
-                    raise WorkerCrashError(
-                        f"worker processes died {attempts} times on one batch"
-                    ) from None
-                self._replace(epoch)
-                if on_retry is not None:
-                    on_retry(len(batch) - len(results))
-        return [results[index] for index in range(len(batch))]
-
-    def warm_up(self) -> None:
-        """Start every worker process now (they import the simulator) instead of on first use."""
-        pool, _ = self._current()
-        for _ in range(self.workers):
-            pool.submit(_started)
-
-    def worker_pids(self) -> list[int]:
-        """Process ids of the live workers (for monitoring and crash tests)."""
-        with self._lock:
-            pool = self._pool
-        if pool is None:
-            return []
-        # No public accessor before Python 3.14 (ProcessPoolExecutor.terminate_workers).
-        processes = getattr(pool, "_processes", None) or {}
-        return [pid for pid, process in list(processes.items()) if process.is_alive()]
-
-    def close(self) -> None:
-        """Stop the workers now, abandoning running evaluations (idempotent)."""
-        with self._lock:
-            self._closed = True
-            pool, self._pool = self._pool, None
-        if pool is None:
-            return
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.terminate()
-        for process in processes:
-            process.join(timeout=10)
-
-
 class _RunView(Executor):
     """What one run's :class:`Evolution` sees: the shared executor plus the run's stop flag.
 
@@ -221,13 +62,22 @@ class _RunView(Executor):
     def _count(self, evaluations: int) -> None:
         self.retried += evaluations
 
-    def map(self, fn: Callable[[T], R], items: Iterable[T]) -> list[R]:
-        """Map on the shared executor; raises :class:`RunInterrupted` once interrupted."""
+    def map(
+        self,
+        fn: Callable[[T], R],
+        items: Iterable[T],
+        *,
+        cancel: threading.Event | None = None,
+        on_retry: Callable[[int], None] | None = None,
+    ) -> list[R]:
+        """Map on the shared executor; raises :class:`RunInterrupted` once interrupted.
+
+        The run's own stop flag is the cancel event and its retry counter the callback
+        (``cancel`` and ``on_retry`` given here are ignored: the engine never passes them).
+        """
         if self._interrupt.is_set():
             raise RunInterrupted("run interrupted")
-        # Shared executors take ``cancel=`` and ``on_retry=`` (see Scheduler).
-        mapper: Any = self._shared.map
-        return list(mapper(fn, items, cancel=self._interrupt, on_retry=self._count))
+        return self._shared.map(fn, items, cancel=self._interrupt, on_retry=self._count)
 
 
 def robot_file_digest(robot_yaml: str) -> str:
@@ -448,11 +298,10 @@ class Scheduler:
     ) -> tuple[str | None, str | None]:
         """Step the run to its end; ``(final status, error)`` or ``(None, None)`` if stopped."""
         try:
-            evolution, fitness_wrap = self._open(record, interrupt)
+            evolution, fitness_wrap, view = self._open(record, interrupt)
         except HormodularError as error:
             return FAILED, error.message
         previous_best = self.store.best(record.id)
-        view: Any = evolution.evaluator
         try:
             while not evolution.finished:
                 if self._cancelled(record.id) or record.id in self.store.cancel_requested(
@@ -502,8 +351,8 @@ class Scheduler:
 
     def _open(
         self, record: RunRecord, interrupt: threading.Event
-    ) -> tuple[Evolution, Callable[[Callable[..., Any]], Callable[..., Any]]]:
-        """Build the run's :class:`Evolution`, from its committed state when it has one."""
+    ) -> tuple[Evolution, Callable[[Callable[..., Any]], Callable[..., Any]], _RunView]:
+        """The run's :class:`Evolution` (resumed if it has a state), task wrapper and view."""
         robot_yaml = self.store.robot_file(record.id)
 
         def wrap(function: Callable[..., Any]) -> Callable[..., Any]:
@@ -516,13 +365,12 @@ class Scheduler:
             spec_data["robot"] = str(materialise_robot(robot_yaml, self.robots_dir))
         state = self.store.state(record.id)
         if state is None:
-            return Evolution(RunSpec.from_dict(spec_data), evaluator=view, fitness=fitness), wrap
+            evolution = Evolution(RunSpec.from_dict(spec_data), evaluator=view, fitness=fitness)
+            return evolution, wrap, view
         state = {**state, "spec": {**state["spec"], "robot": spec_data["robot"]}}
         log.info("run %s resumes after generation %d", record.id, record.generation)
-        return (
-            Evolution.from_state(state, evaluator=view, fitness=fitness, source=record.id),
-            wrap,
-        )
+        evolution = Evolution.from_state(state, evaluator=view, fitness=fitness, source=record.id)
+        return evolution, wrap, view
 
     def _best_payload(
         self,

@@ -1,23 +1,17 @@
-"""Durable storage of evolution runs: the :class:`RunStore` interface and its SQL implementation.
+"""The SQL :class:`~hormodular.evolve.service.store.RunStore`: SQLite (WAL) or PostgreSQL.
 
-One store holds every run of a service: its request, its status, one row per completed
-generation, the evolution state to resume from and the best gait found so far. The SQL
-implementation (:class:`SqlRunStore`) runs on SQLite (the default: one file under the user's
-data directory, WAL journal) and on PostgreSQL (several service hosts on one database).
+SQLite is the default (one file under the user's data directory, WAL journal); PostgreSQL
+lets several service hosts share one database.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import os
-import socket
 import time
 import uuid
-from abc import ABC, abstractmethod
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -42,16 +36,18 @@ from sqlalchemy.engine import Engine, make_url
 from sqlalchemy.exc import ArgumentError
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column, sessionmaker
 
-from hormodular.errors import HormodularError
-
-#: Run statuses. ``queued`` and ``running`` are unfinished; the other three are final.
-QUEUED, RUNNING, DONE, FAILED, CANCELLED = "queued", "running", "done", "failed", "cancelled"
-FINAL_STATUSES = frozenset({DONE, FAILED, CANCELLED})
-STATUSES = (QUEUED, RUNNING, DONE, FAILED, CANCELLED)
-
-
-class StoreError(HormodularError):
-    """The database URL is unusable or the database cannot be opened."""
+from hormodular.evolve.service.store import (
+    CANCELLED,
+    FINAL_STATUSES,
+    QUEUED,
+    RUNNING,
+    STATUSES,
+    GenerationRow,
+    RunRecord,
+    RunStore,
+    StoreError,
+    owner_is_dead,
+)
 
 
 def default_database_url() -> str:
@@ -60,191 +56,11 @@ def default_database_url() -> str:
     return f"sqlite:///{folder / 'evolve-service.db'}"
 
 
-def new_owner_id() -> str:
-    """An id naming this process as the owner of the runs it executes: ``host:pid:random``."""
-    return f"{socket.gethostname()}:{os.getpid()}:{uuid.uuid4().hex[:8]}"
-
-
-def owner_is_dead(owner: str) -> bool:
-    """True when ``owner`` names a process on this host that no longer exists."""
-    host, _, rest = owner.partition(":")
-    pid_text = rest.partition(":")[0]
-    if host != socket.gethostname() or not pid_text.isdigit():
-        return False
-    try:
-        os.kill(int(pid_text), 0)
-    except ProcessLookupError:
-        return True
-    except PermissionError:
-        return False
-    return False
-
-
 def _finite_or_none(value: float | None) -> float | None:
     # SQLite stores NaN as NULL and JSON has no NaN: a failed score is reported as null.
     if value is None or not math.isfinite(value):
         return None
     return float(value)
-
-
-@dataclass(frozen=True)
-class RunRecord:
-    """One run as stored. Times are Unix seconds; speeds cm/s (``None`` until known).
-
-    ``spec`` is the validated request (robot, optimizer, population, generations, time_s,
-    seed, engine, bounds) as a JSON-able dict; ``generation`` counts completed generations.
-    """
-
-    id: str
-    spec: dict[str, Any]
-    robot_name: str
-    status: str
-    generation: int
-    evaluations: int
-    best_speed_cm_s: float | None
-    mean_speed_cm_s: float | None
-    created_at: float
-    started_at: float | None
-    finished_at: float | None
-    wall_s: float
-    error: str | None
-    cancel_requested: bool
-    owner: str | None
-    heartbeat_at: float | None
-    #: Evaluations re-run because the worker or node computing them was lost.
-    retried_evaluations: int = 0
-
-    @property
-    def finished(self) -> bool:
-        """True when the run is done, failed or cancelled."""
-        return self.status in FINAL_STATUSES
-
-
-@dataclass(frozen=True)
-class GenerationRow:
-    """The summary of one completed generation.
-
-    ``best_cm_s`` is the best speed of the run so far, ``mean_cm_s``/``worst_cm_s`` over this
-    generation's successful evaluations (``None`` = all failed; ``failed`` counts them);
-    ``evaluations`` the running total; ``wall_s`` the run's wall time so far. ``retried``
-    counts this generation's evaluations that were re-run after losing their worker or node
-    (added to the run's ``retried_evaluations``; not part of the history line).
-    """
-
-    generation: int
-    evaluations: int
-    best_cm_s: float | None
-    mean_cm_s: float | None
-    worst_cm_s: float | None
-    wall_s: float
-    created_at: float
-    failed: int = 0
-    retried: int = 0
-
-    def as_dict(self) -> dict[str, Any]:
-        """The ``history.jsonl`` line of this generation."""
-        return {
-            "generation": self.generation,
-            "evaluations": self.evaluations,
-            "best_cm_s": self.best_cm_s,
-            "mean_cm_s": self.mean_cm_s,
-            "worst_cm_s": self.worst_cm_s,
-            "wall_s": self.wall_s,
-            "failed": self.failed,
-        }
-
-
-class RunStore(ABC):
-    """Where runs live. Implementations are thread-safe; returned records are immutable copies.
-
-    Ownership: a service process claims a run (:meth:`claim_next`) and is then its only
-    writer until it finishes or releases it, or its lease (refreshed by :meth:`heartbeat`)
-    expires. Every write of a run checks the owner, so a run is never advanced by two
-    processes. :meth:`commit_generation` is atomic: after a crash a run holds either all of a
-    generation (history row, state, best gait) or none of it.
-    """
-
-    @abstractmethod
-    def create_run(
-        self, spec: Mapping[str, Any], *, robot_name: str, robot_file: str | None = None
-    ) -> RunRecord:
-        """Store a new queued run; ``robot_file`` is the uploaded robot file's text, if any."""
-
-    @abstractmethod
-    def get_run(self, run_id: str) -> RunRecord | None:
-        """The run, or ``None`` when no run has this id."""
-
-    @abstractmethod
-    def list_runs(self, *, limit: int = 200) -> list[RunRecord]:
-        """The newest ``limit`` runs, newest first."""
-
-    @abstractmethod
-    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRow]:
-        """Completed generations with number > ``after``, in order."""
-
-    @abstractmethod
-    def best(self, run_id: str) -> dict[str, Any] | None:
-        """The best gait committed with the last generation, or ``None`` before the first."""
-
-    @abstractmethod
-    def state(self, run_id: str) -> dict[str, Any] | None:
-        """The evolution state committed with the last generation, or ``None``."""
-
-    @abstractmethod
-    def robot_file(self, run_id: str) -> str | None:
-        """The uploaded robot file's text, or ``None`` for a bundled robot."""
-
-    @abstractmethod
-    def claim_next(self, owner: str, *, lease_s: float) -> RunRecord | None:
-        """Atomically take the oldest claimable run and mark it running for ``owner``.
-
-        Claimable: queued, or running under an owner whose lease is older than ``lease_s``
-        or who is a dead process on this host (an interrupted service).
-        """
-
-    @abstractmethod
-    def heartbeat(self, owner: str) -> None:
-        """Refresh the lease of every run ``owner`` is running."""
-
-    @abstractmethod
-    def commit_generation(
-        self,
-        run_id: str,
-        owner: str,
-        *,
-        row: GenerationRow,
-        state: Mapping[str, Any],
-        best: Mapping[str, Any] | None,
-    ) -> bool:
-        """Store one completed generation in one transaction.
-
-        Returns False (and stores nothing) when ``owner`` no longer owns the run or the
-        generation is not the next one.
-        """
-
-    @abstractmethod
-    def finish(self, run_id: str, owner: str, status: str, *, error: str | None = None) -> bool:
-        """Mark an owned run done/failed/cancelled; False when ``owner`` lost it."""
-
-    @abstractmethod
-    def release(self, run_id: str, owner: str) -> None:
-        """Give an owned, unfinished run back to the queue (graceful shutdown)."""
-
-    @abstractmethod
-    def request_cancel(self, run_id: str) -> RunRecord | None:
-        """Cancel a run: a queued one at once, a running one at its owner's next check."""
-
-    @abstractmethod
-    def cancel_requested(self, run_ids: Sequence[str]) -> set[str]:
-        """The ids among ``run_ids`` whose cancellation was requested."""
-
-    @abstractmethod
-    def count_by_status(self) -> dict[str, int]:
-        """How many runs have each status."""
-
-    @abstractmethod
-    def close(self) -> None:
-        """Release the database connections."""
 
 
 class _Base(DeclarativeBase):
