@@ -31,6 +31,7 @@ from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
+from hormodular.evolve.service.memstore import MEMORY_URL, MemoryRunStore
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
@@ -94,6 +95,11 @@ class ServiceContext:
     backend: str
 
 
+def open_store(url: str) -> RunStore:
+    """The store named by ``--db``: :data:`MEMORY_URL` or an SQL database URL."""
+    return MemoryRunStore() if url == MEMORY_URL else SqlRunStore(url)
+
+
 def make_executor(settings: ServiceSettings) -> Executor:
     """The shared evaluation executor named by the settings."""
     if settings.executor == "ray":
@@ -113,7 +119,7 @@ def create_app(
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        store = SqlRunStore(settings.db_url)
+        store = open_store(settings.db_url)
         executor = executor_factory(settings)
         scheduler = Scheduler(
             store,

@@ -31,8 +31,8 @@ def register_service(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--db",
         metavar="URL",
-        help="sqlite:///PATH or postgresql://USER@HOST:PORT/DB "
-        "(default: SQLite under the user data directory)",
+        help="sqlite:///PATH, postgresql://USER@HOST:PORT/DB or memory:// (nothing is kept "
+        "after the service ends; default: SQLite under the user data directory)",
     )
     parser.add_argument("--executor", choices=("local", "ray"), default="local")
     parser.add_argument("--ray-address", metavar="ADDR", help="Ray cluster (HOST:PORT or auto)")
@@ -78,6 +78,7 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
         ServiceError: naming the option at fault.
     """
     from hormodular.evolve.service.app import ServiceError, ServiceSettings
+    from hormodular.evolve.service.memstore import MEMORY_URL
     from hormodular.evolve.service.sqlstore import default_database_url, normalise_database_url
 
     if not is_loopback(args.host) and not args.token:
@@ -96,7 +97,8 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
     if args.ray_address and args.executor != "ray":
         raise ServiceError("only meaningful with --executor ray", field="--ray-address")
     db_url = args.db or default_database_url()
-    normalise_database_url(db_url)
+    if db_url != MEMORY_URL:
+        normalise_database_url(db_url)
     extra = {}
     if args.max_budget is not None:
         if args.max_budget <= 0:

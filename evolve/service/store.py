@@ -2,8 +2,9 @@
 
 One store holds every run of a service: its request, its status, one row per completed
 generation, the evolution state to resume from and the best gait found so far.
-Implementation: :class:`~hormodular.evolve.service.sqlstore.SqlRunStore` (SQLite or
-PostgreSQL, durable).
+Implementations: :class:`~hormodular.evolve.service.sqlstore.SqlRunStore` (SQLite or
+PostgreSQL, durable) and :class:`~hormodular.evolve.service.memstore.MemoryRunStore` (one
+process, nothing survives it).
 """
 
 from __future__ import annotations

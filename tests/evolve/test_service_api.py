@@ -42,10 +42,10 @@ def client(tmp_path: Path) -> Iterator[TestClient]:
         yield opened
 
 
-@pytest.fixture(params=["sqlite", "postgresql"])
+@pytest.fixture(params=["memory", "sqlite", "postgresql"])
 def any_client(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[TestClient]:
-    """An open service on each database backend."""
-    db_url = None
+    """An open service on each store."""
+    db_url = "memory://" if request.param == "memory" else None
     if request.param == "postgresql":
         cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
         db_url = cluster.create_database(f"api_{tmp_path.name[-20:].replace('-', '_')}")
@@ -193,7 +193,8 @@ def test_create_list_get_and_cancel(any_client: TestClient) -> None:
         text = "".join(events.iter_text())
     assert "event: end" in text and '"status":"cancelled"' in text.replace(" ", "")
     health = client.get("/api/health").json()
-    assert health["runs"]["cancelled"] == 1 and health["database"] in {"sqlite", "postgresql"}
+    assert health["runs"]["cancelled"] == 1
+    assert health["database"] in {"memory", "sqlite", "postgresql"}
 
 
 def test_bounds_override(client: TestClient) -> None:

@@ -48,6 +48,7 @@ def test_settings_from_options(tmp_path: Path) -> None:
     default = settings_from_args(parse())
     assert default.db_url.startswith("sqlite:///") and default.db_url.endswith("evolve-service.db")
     assert default.executor == "local" and default.token is None
+    assert settings_from_args(parse("--db", "memory://")).db_url == "memory://"
 
 
 def test_serve_is_a_hormodular_evolve_command(capsys: pytest.CaptureFixture[str]) -> None:

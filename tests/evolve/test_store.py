@@ -1,4 +1,4 @@
-"""RunStore contract: one suite run against SQLite and a throw-away PostgreSQL cluster."""
+"""RunStore contract: one suite run against memory, SQLite and a throw-away PostgreSQL cluster."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from hormodular.evolve.service.memstore import MemoryRunStore
 from hormodular.evolve.service.sqlstore import SqlRunStore, normalise_database_url
 from hormodular.evolve.service.store import (
     CANCELLED,
@@ -121,11 +122,13 @@ def postgres_cluster() -> Iterator[PostgresCluster]:
 _database_counter = iter(range(1_000_000))
 
 
-@pytest.fixture(params=["sqlite", "postgresql"])
+@pytest.fixture(params=["memory", "sqlite", "postgresql"])
 def store(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[RunStore]:
     """An empty store of each implementation (the contract runs on all of them)."""
     opened: RunStore
-    if request.param == "sqlite":
+    if request.param == "memory":
+        opened = MemoryRunStore()
+    elif request.param == "sqlite":
         opened = SqlRunStore(f"sqlite:///{tmp_path / 'runs.db'}")
     else:
         cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
