@@ -1,4 +1,4 @@
-"""A Ray cluster that loses a node mid-run: the evolve service must still give the local result.
+"""A Ray cluster that loses a node, then its head, mid-run: the service must give the local result.
 
 Starts a loopback cluster laid out as separate machines would be — a Ray head and two worker
 nodes, each its own ``ray start`` process with its own raylet, one CPU and its own loopback
@@ -6,10 +6,14 @@ address (127.0.0.2, .3, .4) — and ``evolve serve --executor ray --ray-address 
 One run is queued; while its second generation evaluates, one worker node is SIGKILLed (its
 raylet and its workers, the whole process group). The run must finish with the same best gait
 and history as the same seed on the local process pool, the lost evaluations retried and
-counted in ``timings.retried_evaluations``. Prints one JSON line with ``--json``:
+counted in ``timings.retried_evaluations``. Then, on the same cluster, a second run loses
+the head (every process of the head node SIGKILLed): ``/api/health`` must report the executor
+down, the run must stay ``running``, and once the cluster is started again at the same
+address the run must finish with the same result. Prints one JSON line with ``--json``:
 
     python -m hormodular.bench.cluster --json
-    {"nodes": 3, "node_killed": true, "retried_evaluations": 2, "identical": true, "wall_s": 61.2}
+    {"nodes": 3, "node_killed": true, "retried_evaluations": 2, "identical": true,
+     "head_killed": true, "executor_down_reported": true, ..., "head_identical": true, ...}
 """
 
 from __future__ import annotations
@@ -20,7 +24,6 @@ import os
 import secrets
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
@@ -31,6 +34,7 @@ from typing import Any
 
 import httpx
 
+from hormodular.bench.ports import free_port
 from hormodular.bench.service import start_service, stop_process
 
 #: The run of the benchmark (the test uses a smaller one).
@@ -47,13 +51,6 @@ FAST_FAILURE_DETECTION = {
 
 class ClusterError(RuntimeError):
     """A Ray node did not start or the run did not end as expected."""
-
-
-def free_port() -> int:
-    """A TCP port free on the loopback interface right now."""
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return int(probe.getsockname()[1])
 
 
 class RayNode:
@@ -173,6 +170,7 @@ class LoopbackCluster:
         self.head = RayNode(self.folder, "head", self.env, head_port=self.port)
         self.workers: list[RayNode] = []
         self._count = workers
+        self._restarts = 0
 
     @property
     def address(self) -> str:
@@ -190,10 +188,30 @@ class LoopbackCluster:
         for k in range(self._count):
             # Each node its own loopback address, as on separate machines (127.0.0.0/8 is lo).
             ip = f"127.0.0.{k + 3}"
-            node = RayNode(self.folder, f"worker{k + 1}", self.env, join=self.address, ip=ip)
+            name = f"worker{k + 1}" + (f"-{self._restarts}" if self._restarts else "")
+            node = RayNode(self.folder, name, self.env, join=self.address, ip=ip)
             self.workers.append(node)
             node.wait_ready()  # one at a time: a loaded GCS times out concurrent joins
         return self
+
+    def kill_head(self) -> None:
+        """SIGKILL every process of the head node at once: the head machine is gone."""
+        self.head.kill()
+
+    def restart(self) -> None:
+        """Bring the cluster back at the same head address: a new head, then new worker nodes.
+
+        A Ray cluster without an external Redis does not survive its head: the worker nodes
+        of the old head cannot join the new one, so they are replaced too (as a supervisor
+        such as systemd restarting ``ray start`` on each machine would do).
+        """
+        for node in [*self.workers, self.head]:
+            node.stop()
+        self._restarts += 1
+        name = f"head{self._restarts}"
+        self.head = RayNode(self.folder, name, self.env, head_port=self.port)
+        self.workers = []
+        self.start()
 
     def stop(self) -> None:
         """Stop every node and delete the temporary folder."""
@@ -302,8 +320,99 @@ def run_with_node_loss(
     }
 
 
-def measure(spec: dict[str, Any], *, workers: int = 2) -> dict[str, Any]:
-    """Run the benchmark; the figures of its JSON line plus the run's status and error."""
+def run_with_head_loss(
+    cluster: LoopbackCluster,
+    spec: dict[str, Any],
+    folder: Path,
+    *,
+    kill_after_generation: int = 1,
+    kill_delay_s: float = 0.5,
+    outage_s: float = 20.0,
+    timeout_s: float = 600.0,
+) -> dict[str, Any]:
+    """Queue ``spec`` on a service using ``cluster``; kill the head mid-run, bring it back.
+
+    Once generation ``kill_after_generation`` is committed (plus ``kill_delay_s``), every
+    process of the head node is SIGKILLed. For ``outage_s`` the run's status and
+    ``/api/health`` are watched; then the cluster is started again at the same address.
+
+    Returns:
+        ``{"status", "error", "gait_table", "history", "retried_evaluations", "head_killed",
+        "executor_down_reported", "down_reported_after_s", "statuses_while_down",
+        "health_while_down"}``.
+    """
+    process, url = start_service(
+        folder,
+        workers=cluster.nodes,
+        runs=1,
+        extra=["--executor", "ray", "--ray-address", cluster.address],
+        env=cluster.env,
+    )
+    statuses: set[str] = set()
+    health_statuses: set[str] = set()
+    reported_after: float | None = None
+    try:
+        client = httpx.Client(base_url=url, timeout=30)
+        run_id = client.post("/api/runs", json=spec).json()["id"]
+
+        def run() -> dict[str, Any]:
+            return client.get(f"/api/runs/{run_id}").json()
+
+        def health() -> dict[str, Any]:
+            return client.get("/api/health").json()
+
+        _wait(
+            lambda: run()["generation"] >= kill_after_generation or run()["status"] != "running",
+            timeout_s,
+            f"generation {kill_after_generation}",
+        )
+        head_killed = run()["status"] == "running"
+        if head_killed:
+            time.sleep(kill_delay_s)
+            cluster.kill_head()
+            killed_at = time.monotonic()
+            while time.monotonic() < killed_at + outage_s:
+                answer = health()
+                health_statuses.add(answer["status"])
+                if not answer["executor_up"] and reported_after is None:
+                    reported_after = time.monotonic() - killed_at
+                statuses.add(run()["status"])
+                time.sleep(0.5)
+            cluster.restart()
+            _wait(lambda: health()["executor_up"], timeout_s, "the executor up again")
+        final = _wait(lambda: _ended(run()), timeout_s, "the end of the run")
+        best = client.get(f"/api/runs/{run_id}/best").json()
+        history = client.get(f"/api/runs/{run_id}/history").json()
+    finally:
+        stop_process(process, timeout_s=30.0)
+    return {
+        "status": final["status"],
+        "error": final.get("error"),
+        "gait_table": best.get("gait_table"),
+        "history": [_figures(line) for line in history],
+        "retried_evaluations": final["timings"]["retried_evaluations"],
+        "head_killed": head_killed,
+        "executor_down_reported": reported_after is not None,
+        "down_reported_after_s": None if reported_after is None else round(reported_after, 1),
+        "statuses_while_down": sorted(statuses),
+        "health_while_down": sorted(health_statuses),
+    }
+
+
+def _identical(got: dict[str, Any], reference: dict[str, Any]) -> bool:
+    return (
+        got["status"] == "done"
+        and got["gait_table"] == reference["gait_table"]
+        and got["history"] == reference["history"]
+    )
+
+
+def measure(spec: dict[str, Any], *, workers: int = 2, outage_s: float = 20.0) -> dict[str, Any]:
+    """Run both scenarios on one cluster; the figures of the JSON line.
+
+    First a worker node is lost mid-run, then (on the same cluster) the head, for
+    ``outage_s``; each run must end as the local reference does.
+    """
     started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="hm-bench-cluster-") as tmp:
         cluster = LoopbackCluster(workers)
@@ -311,19 +420,25 @@ def measure(spec: dict[str, Any], *, workers: int = 2) -> dict[str, Any]:
             reference = local_reference(spec)  # while the head boots
             cluster.start()
             nodes = cluster.nodes
-            got = run_with_node_loss(cluster, spec, Path(tmp))
+            node = run_with_node_loss(cluster, spec, Path(tmp) / "node")
+            head = run_with_head_loss(cluster, spec, Path(tmp) / "head", outage_s=outage_s)
         finally:
             cluster.stop()
     return {
         "nodes": nodes,
-        "node_killed": got["node_killed"],
-        "retried_evaluations": got["retried_evaluations"],
-        "identical": got["status"] == "done"
-        and got["gait_table"] == reference["gait_table"]
-        and got["history"] == reference["history"],
+        "node_killed": node["node_killed"],
+        "retried_evaluations": node["retried_evaluations"],
+        "identical": _identical(node, reference),
+        "head_killed": head["head_killed"],
+        "outage_s": outage_s,
+        "executor_down_reported": head["executor_down_reported"],
+        "down_reported_after_s": head["down_reported_after_s"],
+        "statuses_while_down": head["statuses_while_down"],
+        "head_retried_evaluations": head["retried_evaluations"],
+        "head_identical": _identical(head, reference),
         "wall_s": round(time.monotonic() - started, 1),
-        "status": got["status"],
-        "error": got["error"],
+        "status": node["status"],
+        "error": node["error"] or head["error"],
     }
 
 
@@ -334,6 +449,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--generations", type=int, default=SPEC["generations"])
     parser.add_argument("--time", type=float, default=SPEC["time_s"], help="s per evaluation")
     parser.add_argument("--seed", type=int, default=SPEC["seed"])
+    parser.add_argument(
+        "--outage",
+        type=float,
+        default=20.0,
+        help="s the head stays down (20; Ray's driver "
+        "gives up after 60, so > 60 shows the service outliving it)",
+    )
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
     args = parser.parse_args(argv)
     spec = {
@@ -343,13 +465,15 @@ def main(argv: list[str] | None = None) -> int:
         "time_s": args.time,
         "seed": args.seed,
     }
-    figures = measure(spec)
+    figures = measure(spec, outage_s=args.outage)
     if args.json:
         print(json.dumps(figures))
     else:
         for key, value in figures.items():
             print(f"{key:>20}: {value}")
-    return 0 if figures["identical"] and figures["node_killed"] else 1
+    proven = ("node_killed", "identical", "head_killed", "executor_down_reported", "head_identical")
+    survived = figures["statuses_while_down"] in (["running"], ["queued"], ["queued", "running"])
+    return 0 if survived and all(figures[key] for key in proven) else 1
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""API latency of the evolve service while its workers keep every core busy.
+"""API latency of the evolve service while its workers keep every core busy, alone or under load.
 
 Starts ``evolve serve`` (SQLite in a temporary folder, one worker per core), times
 ``GET /api/runs/{id}`` while nothing evaluates (baseline), then queues runs big enough to
@@ -6,19 +6,29 @@ saturate the workers and times the same request, one after another, while they e
 Prints p50/p95/p99/max in milliseconds (``--json``: one object).
 
     python -m hormodular.bench.service --requests 400 --json
+
+With ``--clients N --seconds S`` (load mode) N concurrent dashboards poll the run list, a run,
+its history and its best gait and hold SSE streams (reconnecting with ``Last-Event-ID``)
+while two runs execute; one JSON line with request and error counts, p50/p99 per endpoint,
+the service's RSS growth after warm-up and SSE generations missing or received twice:
+
+    python -m hormodular.bench.service --clients 50 --seconds 600 --json
 """
 
 from __future__ import annotations
 
 import argparse
+import asyncio
 import json
 import os
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import httpx
@@ -37,6 +47,7 @@ def start_service(
 
     Returns once the service answers ``/api/health``.
     """
+    folder.mkdir(parents=True, exist_ok=True)
     command = [sys.executable, "-m", "hormodular.cli", "evolve", "serve", "--port", "0"]
     command += ["--db", f"sqlite:///{folder / 'bench.db'}", "--workers", str(workers)]
     command += ["--max-runs", str(runs), *extra]
@@ -140,6 +151,243 @@ def measure(
     }
 
 
+# -- many clients ---------------------------------------------------------------------------
+#: The endpoints a dashboard polls, by the label the figures use.
+ENDPOINTS = {
+    "runs": "/api/runs",
+    "run": "/api/runs/{id}",
+    "history": "/api/runs/{id}/history",
+    "best": "/api/runs/{id}/best",
+}
+
+
+def service_rss_bytes(pid: int) -> int:
+    """Resident memory of one process (Linux ``/proc``), bytes."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) * 1024
+    raise RuntimeError(f"no VmRSS for process {pid}")
+
+
+@dataclass
+class LoadFigures:
+    """What the clients saw (shared by the client tasks of one event loop)."""
+
+    latencies: dict[str, list[float]] = field(default_factory=dict)
+    requests: int = 0
+    errors: list[str] = field(default_factory=list)
+    streams: list[list[int]] = field(default_factory=list)
+    reconnects: int = 0
+
+    def timed(self, endpoint: str, started: float) -> None:
+        self.requests += 1
+        self.latencies.setdefault(endpoint, []).append((time.perf_counter() - started) * 1000)
+
+
+async def _poller(
+    client: httpx.AsyncClient,
+    run_ids: list[str],
+    figures: LoadFigures,
+    deadline: float,
+    *,
+    interval_s: float,
+    offset: int,
+) -> None:
+    """One dashboard: every ``interval_s`` the run list, one run, its history and best gait."""
+    turn = offset
+    while time.monotonic() < deadline:
+        run_id = run_ids[turn % len(run_ids)]
+        turn += 1
+        for endpoint, path in ENDPOINTS.items():
+            started = time.perf_counter()
+            try:
+                answer = await client.get(path.format(id=run_id))
+                figures.timed(endpoint, started)
+                if answer.status_code != 200:
+                    figures.errors.append(f"{endpoint}: HTTP {answer.status_code}")
+            except httpx.HTTPError as error:
+                figures.errors.append(f"{endpoint}: {type(error).__name__}")
+        await asyncio.sleep(interval_s)
+
+
+async def _stream(
+    client: httpx.AsyncClient,
+    run_id: str,
+    figures: LoadFigures,
+    deadline: float,
+    *,
+    reconnect_s: float,
+) -> None:
+    """Hold ``/events`` of one run; every ``reconnect_s`` reconnect with ``Last-Event-ID``.
+
+    Every generation id received is kept: a reconnection must continue exactly after the last
+    one (nothing missing, nothing twice).
+    """
+    seen: list[int] = []
+    figures.streams.append(seen)
+    while time.monotonic() < deadline:
+        headers = {"Last-Event-ID": str(seen[-1])} if seen else {}
+        if seen:
+            figures.reconnects += 1
+        until = min(deadline, time.monotonic() + reconnect_s)
+        started = time.perf_counter()
+        try:
+            async with client.stream(
+                "GET", f"/api/runs/{run_id}/events", headers=headers
+            ) as answer:
+                figures.timed("events", started)
+                if answer.status_code != 200:
+                    figures.errors.append(f"events: HTTP {answer.status_code}")
+                    await asyncio.sleep(1.0)
+                    continue
+                event, ident = None, None
+                lines = answer.aiter_lines()
+                while True:
+                    left = until - time.monotonic()
+                    if left <= 0:
+                        break
+                    try:
+                        line = await asyncio.wait_for(anext(lines), timeout=left)
+                    except (TimeoutError, StopAsyncIteration):
+                        break
+                    if line.startswith("event:"):
+                        event = line.partition(":")[2].strip()
+                    elif line.startswith("id:"):
+                        ident = line.partition(":")[2].strip()
+                    elif line == "":
+                        if event == "generation" and ident is not None:
+                            seen.append(int(ident))
+                        event, ident = None, None
+        except httpx.HTTPError as error:
+            figures.errors.append(f"events: {type(error).__name__}")
+
+
+def _sse_faults(streams: list[list[int]]) -> tuple[int, int]:
+    """(generations missing, generations received twice) over every stream.
+
+    A stream starts at generation 1 and must see each generation once, in order.
+    """
+    missing = duplicates = 0
+    for seen in streams:
+        duplicates += len(seen) - len(set(seen))
+        if seen:
+            missing += len(set(range(1, max(seen) + 1)) - set(seen))
+    return missing, duplicates
+
+
+async def _load(
+    url: str,
+    run_ids: list[str],
+    *,
+    clients: int,
+    seconds: float,
+    interval_s: float,
+    reconnect_s: float,
+) -> LoadFigures:
+    figures = LoadFigures()
+    deadline = time.monotonic() + seconds
+    limits = httpx.Limits(max_connections=4)
+    sessions = [httpx.AsyncClient(base_url=url, timeout=30, limits=limits) for _ in range(clients)]
+    try:
+        tasks = []
+        for k, session in enumerate(sessions):
+            tasks.append(
+                _poller(session, run_ids, figures, deadline, interval_s=interval_s, offset=k)
+            )
+            run_id = run_ids[k % len(run_ids)]
+            tasks.append(_stream(session, run_id, figures, deadline, reconnect_s=reconnect_s))
+        await asyncio.gather(*tasks)
+    finally:
+        for session in sessions:
+            await session.aclose()
+    return figures
+
+
+def _percentiles(latencies: dict[str, list[float]], q: float) -> dict[str, float]:
+    return {name: round(float(np.percentile(values, q)), 2) for name, values in latencies.items()}
+
+
+def measure_load(
+    *,
+    clients: int,
+    seconds: float,
+    workers: int,
+    interval_s: float = 2.0,
+    reconnect_s: float = 10.0,
+    warm_up_s: float | None = None,
+) -> dict[str, object]:
+    """``clients`` dashboards poll and stream two running runs for ``seconds``.
+
+    Each client polls the run list, a run, its history and its best gait every ``interval_s``
+    and holds the ``/events`` stream of one run, reconnecting with ``Last-Event-ID`` every
+    ``reconnect_s``. ``rss_growth`` compares the service process' resident memory at the end
+    with its value after ``warm_up_s`` (default: a tenth of the time, at least 5 s).
+    """
+    warm_up = max(5.0, seconds / 10) if warm_up_s is None else warm_up_s
+    spec = {"robot": "MultiDof-7-tripod", "population": 4, "generations": 500, "time_s": 1.0}
+    with tempfile.TemporaryDirectory(prefix="hm-bench-load-") as tmp:
+        process, url = start_service(Path(tmp), workers, 2)
+        try:
+            with httpx.Client(base_url=url, timeout=30) as client:
+                ids = [
+                    client.post("/api/runs", json={**spec, "seed": s}).json()["id"] for s in (1, 2)
+                ]
+                # Both runs evaluating and each with a best gait, so every endpoint answers 200.
+                deadline = time.monotonic() + 300
+                while not all(client.get(f"/api/runs/{i}").json()["generation"] >= 1 for i in ids):
+                    if time.monotonic() > deadline:
+                        raise SystemExit("the runs did not start")
+                    time.sleep(0.5)
+                rss: list[int] = []
+
+                def sample_after_warm_up() -> None:
+                    time.sleep(warm_up)
+                    rss.append(service_rss_bytes(process.pid))
+
+                sampler = threading.Thread(target=sample_after_warm_up, daemon=True)
+                sampler.start()
+                load_before = os.getloadavg()[0]
+                figures = asyncio.run(
+                    _load(
+                        url,
+                        ids,
+                        clients=clients,
+                        seconds=seconds,
+                        interval_s=interval_s,
+                        reconnect_s=reconnect_s,
+                    )
+                )
+                rss_end = service_rss_bytes(process.pid)
+                load_after = os.getloadavg()[0]
+                sampler.join()
+                runs = [client.get(f"/api/runs/{i}").json() for i in ids]
+                for run_id in ids:
+                    client.post(f"/api/runs/{run_id}/cancel")
+        finally:
+            stop_process(process, timeout_s=30.0)
+    missing, duplicates = _sse_faults(figures.streams)
+    return {
+        "clients": clients,
+        "seconds": seconds,
+        "requests": figures.requests,
+        "errors": len(figures.errors),
+        "p50_ms": _percentiles(figures.latencies, 50),
+        "p99_ms": _percentiles(figures.latencies, 99),
+        "rss_growth": round(rss_end / rss[0] - 1.0, 4),
+        "rss_mb": [round(rss[0] / 2**20, 1), round(rss_end / 2**20, 1)],
+        "sse_missing": missing,
+        "sse_duplicates": duplicates,
+        "sse_events": sum(len(seen) for seen in figures.streams),
+        "sse_reconnects": figures.reconnects,
+        "generations": [run["generation"] for run in runs],
+        "run_statuses": [run["status"] for run in runs],
+        "first_errors": figures.errors[:5],
+        "workers": workers,
+        "cores": os.cpu_count(),
+        "load_average_1min": [round(load_before, 2), round(load_after, 2)],
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command line of the benchmark."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -149,8 +397,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--time", type=float, default=2.0, help="simulated s per evaluation")
     parser.add_argument("--requests", type=int, default=400)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument(
+        "--clients", type=int, metavar="N", help="N concurrent dashboards instead (load mode)"
+    )
+    parser.add_argument("--seconds", type=float, default=60.0, help="load mode duration (60)")
+    parser.add_argument(
+        "--interval", type=float, default=2.0, help="load mode: s between a client's polls (2)"
+    )
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
     args = parser.parse_args(argv)
+    if args.clients is not None:
+        if args.clients < 1 or args.seconds <= 0:
+            parser.error("--clients and --seconds must be positive")
+        figures = measure_load(
+            clients=args.clients,
+            seconds=args.seconds,
+            workers=args.workers,
+            interval_s=args.interval,
+        )
+        _print(figures, as_json=args.json)
+        return 0 if figures["errors"] == 0 and not figures["sse_missing"] else 1
     figures = measure(
         runs=args.runs,
         population=args.population,
@@ -159,12 +425,16 @@ def main(argv: list[str] | None = None) -> int:
         requests=args.requests,
         workers=args.workers,
     )
-    if args.json:
-        print(json.dumps(figures))
+    _print(figures, as_json=args.json)
+    return 0
+
+
+def _print(figures: dict[str, object], *, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(figures), flush=True)
     else:
         for key, value in figures.items():
             print(f"{key:>24}: {value}")
-    return 0
 
 
 if __name__ == "__main__":

@@ -66,6 +66,10 @@ class Executor(ABC):
             WorkerCrashError: evaluations kept losing their workers (retrying executors).
         """
 
+    def available(self) -> bool:
+        """False while the executor cannot evaluate (e.g. its cluster is unreachable)."""
+        return True
+
     def close(self) -> None:  # noqa: B027 - optional hook, nothing to release by default
         """Release the workers (idempotent)."""
 

@@ -21,7 +21,7 @@ from typing import Annotated, Any, Literal
 import platformdirs
 from fastapi import APIRouter, Depends, FastAPI, Header, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, PlainTextResponse
+from fastapi.responses import FileResponse, JSONResponse, PlainTextResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
@@ -31,6 +31,7 @@ from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
+from hormodular.evolve.raydriver import SupervisedRayExecutor
 from hormodular.evolve.service.memstore import MEMORY_URL, MemoryRunStore
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
@@ -44,7 +45,12 @@ from hormodular.evolve.service.schemas import (
     RunTimings,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
-from hormodular.evolve.service.store import FINAL_STATUSES, RunRecord, RunStore
+from hormodular.evolve.service.store import (
+    FINAL_STATUSES,
+    RunRecord,
+    RunStore,
+    StoreUnavailable,
+)
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
 
@@ -103,9 +109,7 @@ def open_store(url: str) -> RunStore:
 def make_executor(settings: ServiceSettings) -> Executor:
     """The shared evaluation executor named by the settings."""
     if settings.executor == "ray":
-        from hormodular.evolve.rayexec import RayExecutor
-
-        return RayExecutor(settings.ray_address, workers=settings.workers)
+        return SupervisedRayExecutor(settings.ray_address, workers=settings.workers)
     return ResilientProcessPool(settings.workers)
 
 
@@ -154,6 +158,7 @@ def create_app(
         static_url="/docs-assets",
     )
     app.include_router(_api_router())
+    app.add_exception_handler(StoreUnavailable, _store_unavailable)
     # Before /static, which would otherwise take /static/viewer/... too.
     # The 3-D viewer's scripts (three.js bundle, viewer) are those of ``sim view`` pages.
     app.mount("/static/viewer", StaticFiles(directory=VIEWER_STATIC_DIR), name="viewer")
@@ -178,6 +183,12 @@ def create_app(
         return FileResponse(STATIC_DIR / "index.html")
 
     return app
+
+
+async def _store_unavailable(request: Request, error: Exception) -> JSONResponse:
+    """503 with ``Retry-After`` while the database cannot be reached (a restart, an outage)."""
+    message = error.message if isinstance(error, StoreUnavailable) else str(error)
+    return JSONResponse({"detail": message}, status_code=503, headers={"Retry-After": "5"})
 
 
 # Dependencies that only read memory are ``async`` so that FastAPI does not send each of
@@ -395,10 +406,12 @@ def _api_router() -> APIRouter:
     @router.get("/health", response_model=Health)
     def health(service: Context) -> Health:
         """Liveness plus the run counts by status."""
+        executor_up = service.executor.available()
         return Health(
-            status="ok",
+            status="ok" if executor_up else "degraded",
             database=service.backend,
             executor=service.settings.executor,
+            executor_up=executor_up,
             workers=service.executor.workers,
             max_runs=service.settings.max_runs,
             active_runs=len(service.scheduler.active_run_ids()),

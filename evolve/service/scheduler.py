@@ -32,6 +32,7 @@ from hormodular.evolve.service.store import (
     GenerationRow,
     RunRecord,
     RunStore,
+    StoreUnavailable,
     new_owner_id,
 )
 
@@ -42,6 +43,8 @@ R = TypeVar("R")
 
 #: Points kept of the best gait's trajectory (enough for a chart, small in the database).
 TRAJECTORY_POINTS = 200
+#: Backoff of store calls while the database is unreachable: first wait and longest wait (s).
+RETRY_FIRST_S, RETRY_MAX_S = 0.5, 10.0
 #: Frames per second of the best gait's 3-D replay (the viewer interpolates between them).
 REPLAY_FPS = 12.5
 
@@ -192,6 +195,7 @@ class Scheduler:
         self._wake = threading.Event()
         self._stopping = threading.Event()
         self._threads: list[threading.Thread] = []
+        self._down_since: float | None = None
 
     # -- lifecycle -------------------------------------------------------------------------
     def start(self) -> None:
@@ -232,6 +236,9 @@ class Scheduler:
             if free:
                 try:
                     claimed = self.store.claim_next(self.owner, lease_s=self.lease_s)
+                    self._database_back()
+                except StoreUnavailable as error:
+                    self._database_down(error)
                 except Exception:
                     log.exception("cannot read the run queue")
             if claimed is None:
@@ -259,6 +266,9 @@ class Scheduler:
                         if run is not None:
                             run.cancel = True
                             run.interrupt.set()
+                self._database_back()
+            except StoreUnavailable as error:
+                self._database_down(error)
             except Exception:
                 log.exception("heartbeat failed")
 
@@ -276,11 +286,20 @@ class Scheduler:
         try:
             status, error = self._drive(record, interrupt)
             if status is None:
-                self.store.release(record.id, self.owner)
+                self._patiently(self.store.release, record.id, self.owner, stop=self._stopping)
                 log.info("run %s interrupted; it resumes from its last generation", record.id)
             else:
-                self.store.finish(record.id, self.owner, status, error=error)
+                self._patiently(
+                    self.store.finish,
+                    record.id,
+                    self.owner,
+                    status,
+                    error=error,
+                    stop=self._stopping,
+                )
                 log.info("run %s %s%s", record.id, status, f": {error}" if error else "")
+        except RunInterrupted:
+            log.warning("run %s: the database is unreachable; its end is not recorded", record.id)
         except Exception:
             log.exception("run %s: cannot record its end", record.id)
         finally:
@@ -298,15 +317,18 @@ class Scheduler:
     ) -> tuple[str | None, str | None]:
         """Step the run to its end; ``(final status, error)`` or ``(None, None)`` if stopped."""
         try:
-            evolution, fitness_wrap, view = self._open(record, interrupt)
+            evolution, fitness_wrap, view = self._patiently(
+                self._open, record, interrupt, stop=interrupt
+            )
+            previous_best = self._patiently(self.store.best, record.id, stop=interrupt)
+        except RunInterrupted:
+            return (CANCELLED, None) if self._cancelled(record.id) else (None, None)
         except HormodularError as error:
             return FAILED, error.message
-        previous_best = self.store.best(record.id)
         try:
             while not evolution.finished:
-                if self._cancelled(record.id) or record.id in self.store.cancel_requested(
-                    [record.id]
-                ):
+                asked = self._patiently(self.store.cancel_requested, [record.id], stop=interrupt)
+                if self._cancelled(record.id) or record.id in asked:
                     return CANCELLED, None
                 retried_before = view.retried
                 generation = evolution.step_generation()
@@ -323,8 +345,8 @@ class Scheduler:
                     failed=generation.failed,
                     retried=view.retried - retried_before,
                 )
-                committed = self.store.commit_generation(
-                    record.id, self.owner, row=row, state=evolution.state_dict(), best=best
+                committed = self._commit(
+                    record.id, row=row, state=evolution.state_dict(), best=best, stop=interrupt
                 )
                 if not committed:
                     log.warning("run %s was taken over by another service process", record.id)
@@ -348,6 +370,75 @@ class Scheduler:
         except Exception as error:
             log.exception("run %s failed", record.id)
             return FAILED, f"internal error: {type(error).__name__}: {error}"
+
+    # -- an unreachable database ------------------------------------------------------------
+    def _database_down(self, error: StoreUnavailable) -> None:
+        with self._lock:
+            first = self._down_since is None
+            if first:
+                self._down_since = time.monotonic()
+        if first:
+            log.warning("%s; retrying with backoff (runs wait, nothing is lost)", error.message)
+
+    def _database_back(self) -> None:
+        with self._lock:
+            since, self._down_since = self._down_since, None
+        if since is not None:
+            log.warning("the database is reachable again after %.1f s", time.monotonic() - since)
+
+    def _patiently(self, call: Callable[..., T], *args: Any, stop: threading.Event, **kw: Any) -> T:
+        """``call(*args, **kw)``, retried with backoff while the store is unavailable.
+
+        Raises:
+            RunInterrupted: ``stop`` was set while waiting for the database.
+        """
+        backoff = RETRY_FIRST_S
+        while True:
+            try:
+                value = call(*args, **kw)
+            except StoreUnavailable as error:
+                self._database_down(error)
+                if stop.wait(backoff) or self._stopping.is_set():
+                    raise RunInterrupted("stopped while the database was unreachable") from None
+                backoff = min(RETRY_MAX_S, backoff * 2)
+                continue
+            self._database_back()
+            return value
+
+    def _commit(
+        self,
+        run_id: str,
+        *,
+        row: GenerationRow,
+        state: dict[str, Any],
+        best: dict[str, Any] | None,
+        stop: threading.Event,
+    ) -> bool:
+        """Commit one generation, retried while the store is unavailable; True once stored.
+
+        A commit whose connection was lost may have reached the database; its retry is then
+        refused as a repeat, so a refusal after a retry is checked against the stored run: the
+        generation counts as committed when the run is still ours at that generation.
+        """
+        attempts = 0
+
+        def attempt() -> bool:
+            nonlocal attempts
+            attempts += 1
+            if attempts == 2:
+                log.warning("run %s: generation %d waits for the database", run_id, row.generation)
+            return self.store.commit_generation(run_id, self.owner, row=row, state=state, best=best)
+
+        if self._patiently(attempt, stop=stop):
+            return True
+        if attempts == 1:
+            return False
+        stored = self._patiently(self.store.get_run, run_id, stop=stop)
+        return (
+            stored is not None
+            and stored.owner == self.owner
+            and stored.generation == row.generation
+        )
 
     def _open(
         self, record: RunRecord, interrupt: threading.Event

@@ -113,11 +113,15 @@ class ReplayOut(BaseModel):
 
 
 class Health(BaseModel):
-    """Service status."""
+    """Service status: ``degraded`` while the executor is down (runs wait, nothing fails)."""
 
-    status: Literal["ok"]
+    status: Literal["ok", "degraded"]
     database: str
     executor: str
+    executor_up: bool = Field(
+        description="False while the evaluation executor cannot evaluate (e.g. the Ray head "
+        "is unreachable); running runs wait for it"
+    )
     workers: int
     max_runs: int
     active_runs: int

@@ -33,7 +33,7 @@ from sqlalchemy import (
     update,
 )
 from sqlalchemy.engine import Engine, make_url
-from sqlalchemy.exc import ArgumentError
+from sqlalchemy.exc import ArgumentError, DBAPIError, InterfaceError, OperationalError
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column, sessionmaker
 
 from hormodular.evolve.service.store import (
@@ -46,6 +46,7 @@ from hormodular.evolve.service.store import (
     RunRecord,
     RunStore,
     StoreError,
+    StoreUnavailable,
     owner_is_dead,
 )
 
@@ -204,6 +205,24 @@ def _sqlite_engine(url: str) -> Engine:
     return engine
 
 
+@contextmanager
+def _unavailable_as_error() -> Iterator[None]:
+    """Turn a lost or refused database connection into :class:`StoreUnavailable`.
+
+    ``OperationalError`` is what psycopg raises when the server is down or restarting (and
+    SQLite when its file stays locked); ``InterfaceError`` a connection closed under us.
+    """
+    try:
+        yield
+    except (OperationalError, InterfaceError) as error:
+        reason = str(error.orig or error).strip().splitlines()[0]
+        raise StoreUnavailable(f"the database is unavailable: {reason}", field="--db") from error
+    except DBAPIError as error:
+        if not error.connection_invalidated:
+            raise
+        raise StoreUnavailable("the database connection was lost", field="--db") from error
+
+
 class SqlRunStore(RunStore):
     """:class:`RunStore` on SQLAlchemy 2: SQLite (WAL) or PostgreSQL (psycopg 3).
 
@@ -231,12 +250,12 @@ class SqlRunStore(RunStore):
 
     @contextmanager
     def _writing(self) -> Iterator[Session]:
-        with self._write() as session, session.begin():
+        with _unavailable_as_error(), self._write() as session, session.begin():
             yield session
 
     @contextmanager
     def _reading(self) -> Iterator[Session]:
-        with self._read() as session, session.begin():
+        with _unavailable_as_error(), self._read() as session, session.begin():
             yield session
 
     def create_run(

@@ -29,6 +29,14 @@ class StoreError(HormodularError):
     """The database URL is unusable or the database cannot be opened."""
 
 
+class StoreUnavailable(StoreError):
+    """The database cannot be reached right now (server down, restarting, connection lost).
+
+    Transient: the same call may succeed later. Nothing was written, except that a write whose
+    connection was lost while committing may have been committed.
+    """
+
+
 def new_owner_id() -> str:
     """An id naming this process as the owner of the runs it executes: ``host:pid:random``."""
     return f"{socket.gethostname()}:{os.getpid()}:{uuid.uuid4().hex[:8]}"
@@ -123,7 +131,8 @@ class RunStore(ABC):
     writer until it finishes or releases it, or its lease (refreshed by :meth:`heartbeat`)
     expires. Every write of a run checks the owner, so a run is never advanced by two
     processes. :meth:`commit_generation` is atomic: after a crash a run holds either all of a
-    generation (history row, state, best gait) or none of it.
+    generation (history row, state, best gait) or none of it. Any method may raise
+    :class:`StoreUnavailable` while the database cannot be reached.
     """
 
     #: What holds the runs: ``"sqlite"``, ``"postgresql"`` or ``"memory"`` (``/api/health``).

@@ -19,12 +19,12 @@ from pathlib import Path
 
 import pytest
 
+from hormodular.bench.ports import free_port
 from hormodular.evolve.executor import LocalExecutor
 from hormodular.evolve.rayexec import RayExecutor
 from hormodular.evolve.runner import Evolution, RunSpec
 
 from .test_service_runs import ServiceProcess, finished, outcome, wait_for
-from .test_store import free_port
 
 pytestmark = pytest.mark.slow
 

@@ -14,9 +14,11 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 
+from hormodular.bench.postgres import PostgresServer
+from hormodular.evolve.executor import LocalExecutor
 from hormodular.evolve.service.app import ServiceSettings, create_app
 
-from .test_store import PostgresCluster, postgres_cluster  # noqa: F401 - session fixture
+from .test_store import postgres_cluster  # noqa: F401 - session fixture
 
 TOKEN = "s3cret-token"
 TINY = {"robot": "MultiDof-7-tripod", "population": 6, "generations": 2, "time_s": 1.0, "seed": 3}
@@ -47,7 +49,7 @@ def any_client(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[TestC
     """An open service on each store."""
     db_url = "memory://" if request.param == "memory" else None
     if request.param == "postgresql":
-        cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
+        cluster: PostgresServer = request.getfixturevalue("postgres_cluster")
         db_url = cluster.create_database(f"api_{tmp_path.name[-20:].replace('-', '_')}")
     with make_client(tmp_path, db_url) as opened:
         yield opened
@@ -63,6 +65,7 @@ def test_health_and_openapi(client: TestClient) -> None:
     assert health.status_code == 200
     body = health.json()
     assert body["status"] == "ok" and body["database"] == "sqlite" and body["executor"] == "local"
+    assert body["executor_up"] is True
     assert body["runs"]["queued"] == 0
     schema = client.get("/openapi.json").json()
     for path in (
@@ -195,6 +198,22 @@ def test_create_list_get_and_cancel(any_client: TestClient) -> None:
     health = client.get("/api/health").json()
     assert health["runs"]["cancelled"] == 1
     assert health["database"] in {"memory", "sqlite", "postgresql"}
+
+
+class DownExecutor(LocalExecutor):
+    """An executor whose cluster is unreachable."""
+
+    def available(self) -> bool:
+        return False
+
+
+def test_health_reports_a_down_executor(tmp_path: Path) -> None:
+    settings = ServiceSettings(db_url="memory://", max_runs=0, robots_dir=tmp_path / "robots")
+    app = create_app(settings, executor_factory=lambda _settings: DownExecutor(1))
+    with TestClient(app) as client:
+        health = client.get("/api/health")
+    assert health.status_code == 200
+    assert health.json()["status"] == "degraded" and health.json()["executor_up"] is False
 
 
 def test_bounds_override(client: TestClient) -> None:

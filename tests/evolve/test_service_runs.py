@@ -20,10 +20,11 @@ from typing import Any
 import httpx
 import pytest
 
+from hormodular.bench.postgres import PostgresServer
 from hormodular.evolve.service.sqlstore import SqlRunStore
 from hormodular.evolve.service.store import RUNNING
 
-from .test_store import PostgresCluster, postgres_cluster  # noqa: F401 - fixture
+from .test_store import postgres_cluster  # noqa: F401 - fixture
 
 pytestmark = pytest.mark.slow
 
@@ -163,7 +164,7 @@ def service_db(request: pytest.FixtureRequest, tmp_path: Path) -> str:
     """A fresh database of each backend for a service."""
     if request.param == "sqlite":
         return f"sqlite:///{tmp_path / 'runs.db'}"
-    cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
+    cluster: PostgresServer = request.getfixturevalue("postgres_cluster")
     return cluster.create_database(f"service_{os.getpid()}_{time.monotonic_ns()}")
 
 
@@ -272,3 +273,49 @@ def test_the_service_logs_run_lifecycle_events(start_service: Any, tmp_path: Pat
     ]
     for text in expected:
         assert any(text in line for line in lines), (text, lines[-20:])
+
+
+# -- the PostgreSQL server itself stops and starts again mid-run ---------------------------
+# The run thread retries its store calls with backoff while the database is down
+# (StoreUnavailable), the API answers 503 meanwhile, and the run finishes with exactly the
+# result of an uninterrupted run of the same seed: no generation lost, none committed twice.
+RESTART_SPEC = {"robot": "MultiDof-7-tripod", "population": 6, "time_s": 1.0, "generations": 4}
+
+
+@pytest.fixture
+def server() -> Iterator[PostgresServer]:
+    """A PostgreSQL server of this test alone (it is stopped and restarted)."""
+    with PostgresServer() as started:
+        started.start()
+        yield started
+
+
+def test_database_restart_mid_run_loses_and_repeats_no_generation(
+    start_service: Any, server: PostgresServer, tmp_path: Path
+) -> None:
+    db_url = server.create_database("restart")
+    service = start_service(db_url)
+    client = service.client
+    run_id = client.post("/api/runs", json={**RESTART_SPEC, "seed": 31}).json()["id"]
+    wait_for(lambda: client.get(f"/api/runs/{run_id}").json()["generation"] >= 1, every_s=0.05)
+
+    server.stop()  # every connection is cut; the run keeps evaluating
+    log = tmp_path / "service.log"
+    wait_for(lambda: "waits for the database" in log.read_text(), timeout_s=120.0)
+    during = client.get(f"/api/runs/{run_id}")
+    assert during.status_code == 503 and during.headers["retry-after"] == "5"
+    assert "database is unavailable" in during.json()["detail"]
+    time.sleep(2.0)  # a few retries with backoff
+    server.start()
+
+    assert wait_for(lambda: finished(client, run_id), timeout_s=300.0)["status"] == "done"
+    text = log.read_text()
+    assert "the database is reachable again" in text
+    reference_id = client.post("/api/runs", json={**RESTART_SPEC, "seed": 31}).json()["id"]
+    assert wait_for(lambda: finished(client, reference_id), timeout_s=300.0)["status"] == "done"
+    resumed, reference = outcome(client, run_id), outcome(client, reference_id)
+    assert [g["generation"] for g in resumed["history"]] == [1, 2, 3, 4]
+    assert resumed == reference
+    assert client.get(f"/api/runs/{run_id}/best").json() == (
+        client.get(f"/api/runs/{reference_id}/best").json()
+    )

@@ -7,6 +7,7 @@ by test_service_runs.py.
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -17,13 +18,14 @@ import pytest
 from hormodular.evolve.executor import ResilientProcessPool
 from hormodular.evolve.fitness import EvaluationTask
 from hormodular.evolve.runner import Evolution, RunSpec
+from hormodular.evolve.service.memstore import MemoryRunStore
 from hormodular.evolve.service.scheduler import (
     Scheduler,
     WithRobotFile,
     materialise_robot,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
-from hormodular.evolve.service.store import CANCELLED, DONE, QUEUED, RUNNING
+from hormodular.evolve.service.store import CANCELLED, DONE, QUEUED, RUNNING, StoreUnavailable
 
 
 def negative_sphere(task: EvaluationTask) -> float:
@@ -189,3 +191,62 @@ def test_uploaded_robot_run(store: SqlRunStore, pool: ResilientProcessPool, tmp_
     assert store.get_run(run.id).status == DONE, store.get_run(run.id).error
     quad_ids = {83521, 83522, 83523, 83524}  # the quad's legs (reference digest)
     assert quad_ids <= {int(row[0]) for row in store.best(run.id)["rows"]}
+
+
+class FlakyStore(MemoryRunStore):
+    """A store whose database 'goes away' around generation 2's commit.
+
+    The first attempt commits and then loses the connection (the caller cannot know it
+    committed), the next two calls of the scheduler's threads fail before reaching the data
+    (the test's own polling from the main thread always gets through).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.outage = 0
+        self.lost_commit = False
+
+    def _down(self) -> None:
+        if self.outage > 0 and threading.current_thread() is not threading.main_thread():
+            self.outage -= 1
+            raise StoreUnavailable("the database is unavailable: connection refused")
+
+    def commit_generation(self, run_id, owner, *, row, state, best) -> bool:  # type: ignore[override]
+        self._down()
+        committed = super().commit_generation(run_id, owner, row=row, state=state, best=best)
+        if row.generation == 2 and not self.lost_commit:
+            self.lost_commit, self.outage = True, 2
+            raise StoreUnavailable("the database is unavailable: server closed the connection")
+        return committed
+
+    def get_run(self, run_id):  # type: ignore[override]
+        self._down()
+        return super().get_run(run_id)
+
+    def cancel_requested(self, run_ids):  # type: ignore[override]
+        self._down()
+        return super().cancel_requested(run_ids)
+
+
+def test_a_commit_lost_with_its_connection_is_neither_repeated_nor_dropped(
+    pool: ResilientProcessPool, tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level("INFO", logger="hormodular.evolve")
+    flaky, steady = FlakyStore(), MemoryRunStore()
+    runs = [store.create_run(spec(), robot_name="tripod") for store in (flaky, steady)]
+    for store, run in zip((flaky, steady), runs, strict=True):
+        scheduler = make_scheduler(store, pool, tmp_path)
+        scheduler.start()
+        try:
+            wait_status(store, run.id, {DONE, "failed"})
+        finally:
+            scheduler.stop()
+    assert flaky.lost_commit and flaky.outage == 0
+    assert flaky.get_run(runs[0].id).status == DONE
+    history = [r.as_dict() | {"wall_s": 0} for r in flaky.history(runs[0].id)]
+    assert [line["generation"] for line in history] == [1, 2, 3]
+    assert history == [r.as_dict() | {"wall_s": 0} for r in steady.history(runs[1].id)]
+    assert flaky.best(runs[0].id) == steady.best(runs[1].id)
+    # The refused retry was recognised as the lost commit: the run went straight on.
+    assert "generation 2 waits for the database" in caplog.text
+    assert "taken over" not in caplog.text and "resumes after" not in caplog.text

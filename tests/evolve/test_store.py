@@ -4,12 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
-import pwd
-import shutil
 import socket
-import subprocess
-import tempfile
 import threading
 import time
 from collections.abc import Iterator
@@ -17,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from hormodular.bench.postgres import PostgresServer
 from hormodular.evolve.service.memstore import MemoryRunStore
 from hormodular.evolve.service.sqlstore import SqlRunStore, normalise_database_url
 from hormodular.evolve.service.store import (
@@ -30,93 +26,15 @@ from hormodular.evolve.service.store import (
     new_owner_id,
 )
 
-POSTGRES_BIN = Path("/usr/lib/postgresql/15/bin")
 SPEC = {"robot": "MultiDof-7-tripod", "optimizer": "de", "population": 6, "generations": 2}
 
 
-def free_port() -> int:
-    """A currently free TCP port on the loopback interface."""
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
-
-
-class PostgresCluster:
-    """A private PostgreSQL server in a temporary folder, on a free loopback port.
-
-    Root may not run ``postgres``; as root the folder is handed to the ``postgres`` system
-    user and the server runs as that user.
-    """
-
-    def __init__(self) -> None:
-        self.folder = Path(tempfile.mkdtemp(prefix="hm-pg-"))
-        self.port = free_port()
-        self.process: subprocess.Popen[bytes] | None = None
-        self.user = "postgres" if os.geteuid() == 0 else pwd.getpwuid(os.geteuid()).pw_name
-
-    @property
-    def url(self) -> str:
-        """The URL of the server's ``postgres`` database."""
-        return f"postgresql://postgres@127.0.0.1:{self.port}/postgres"
-
-    def start(self) -> None:
-        """initdb, start the server and wait until it accepts connections."""
-        if not (POSTGRES_BIN / "postgres").exists():
-            pytest.fail(f"PostgreSQL 15 is not installed in {POSTGRES_BIN}")
-        run_as: dict[str, str] = {}
-        if os.geteuid() == 0:
-            shutil.chown(self.folder, user="postgres", group="postgres")
-            run_as = {"user": "postgres", "group": "postgres"}
-        data = self.folder / "data"
-        subprocess.run(
-            [POSTGRES_BIN / "initdb", "-D", data, "-U", "postgres", "--auth=trust", "--no-sync"],
-            check=True,
-            capture_output=True,
-            **run_as,
-        )
-        command = [POSTGRES_BIN / "postgres", "-D", data, "-p", str(self.port), "-k", self.folder]
-        command += ["-c", "listen_addresses=127.0.0.1", "-c", "fsync=off"]
-        self.process = subprocess.Popen(
-            command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **run_as
-        )
-        ready = [POSTGRES_BIN / "pg_isready", "-h", "127.0.0.1", "-p", str(self.port)]
-        deadline = time.monotonic() + 30
-        while subprocess.run(ready, capture_output=True).returncode != 0:
-            if self.process.poll() is not None or time.monotonic() > deadline:
-                pytest.fail("the PostgreSQL test server did not start")
-            time.sleep(0.2)
-
-    def create_database(self, name: str) -> str:
-        """Create an empty database and return its URL."""
-        import psycopg
-
-        with psycopg.connect(
-            f"host=127.0.0.1 port={self.port} user=postgres dbname=postgres", autocommit=True
-        ) as connection:
-            connection.execute(f'CREATE DATABASE "{name}"')
-        return f"postgresql://postgres@127.0.0.1:{self.port}/{name}"
-
-    def stop(self) -> None:
-        """Fast shutdown and delete the folder."""
-        if self.process is not None and self.process.poll() is None:
-            self.process.send_signal(2)  # SIGINT = fast shutdown
-            try:
-                self.process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        shutil.rmtree(self.folder, ignore_errors=True)
-
-
 @pytest.fixture(scope="session")
-def postgres_cluster() -> Iterator[PostgresCluster]:
-    """One PostgreSQL server for the test session."""
-    cluster = PostgresCluster()
-    try:
-        cluster.start()
-        yield cluster
-    finally:
-        cluster.stop()
+def postgres_cluster() -> Iterator[PostgresServer]:
+    """One PostgreSQL server for the test session (``hormodular.bench.postgres``)."""
+    with PostgresServer() as server:
+        server.start()
+        yield server
 
 
 _database_counter = iter(range(1_000_000))
@@ -131,7 +49,7 @@ def store(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[RunStore]:
     elif request.param == "sqlite":
         opened = SqlRunStore(f"sqlite:///{tmp_path / 'runs.db'}")
     else:
-        cluster: PostgresCluster = request.getfixturevalue("postgres_cluster")
+        cluster: PostgresServer = request.getfixturevalue("postgres_cluster")
         opened = SqlRunStore(cluster.create_database(f"test_{next(_database_counter)}"))
     yield opened
     opened.close()

@@ -46,7 +46,8 @@ async function api(path, options = {}) {
 async function refreshHealth() {
   try {
     const health = await (await api("/api/health")).json();
-    $("#health").textContent = `${health.database} · ${health.executor} × ${health.workers} · ${health.active_runs} running`;
+    const down = health.executor_up ? "" : " · executor down, runs wait";
+    $("#health").textContent = `${health.database} · ${health.executor} × ${health.workers} · ${health.active_runs} running${down}`;
   } catch (error) {
     $("#health").textContent = error.message;
   }
