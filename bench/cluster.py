@@ -28,7 +28,8 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -261,6 +262,54 @@ def _wait(condition: Callable[[], Any], timeout_s: float, what: str) -> Any:
         time.sleep(0.1)
 
 
+@contextmanager
+def _service_on(cluster: LoopbackCluster, folder: Path) -> Iterator[httpx.Client]:
+    """``evolve serve --executor ray`` on ``cluster`` (one run at a time) and a client of it."""
+    process, url = start_service(
+        folder,
+        workers=cluster.nodes,
+        runs=1,
+        extra=["--executor", "ray", "--ray-address", cluster.address],
+        env=cluster.env,
+    )
+    try:
+        with httpx.Client(base_url=url, timeout=30) as client:
+            yield client
+    finally:
+        stop_process(process, timeout_s=30.0)
+
+
+def _outcome(client: httpx.Client, run_id: str, timeout_s: float) -> dict[str, Any]:
+    """Wait for the run's end; its status, error, gait table, history and retries."""
+    final = _wait(lambda: _ended(client.get(f"/api/runs/{run_id}").json()), timeout_s, "the end")
+    best = client.get(f"/api/runs/{run_id}/best").json()
+    history = client.get(f"/api/runs/{run_id}/history").json()
+    return {
+        "status": final["status"],
+        "error": final.get("error"),
+        "gait_table": best.get("gait_table"),
+        "history": [_figures(line) for line in history],
+        "retried_evaluations": final["timings"]["retried_evaluations"],
+    }
+
+
+def _started(
+    client: httpx.Client, spec: dict[str, Any], generation: int, timeout_s: float
+) -> tuple[str, Callable[[], dict[str, Any]], bool]:
+    """Queue ``spec``, wait for ``generation``; (run id, run getter, still running)."""
+    run_id = client.post("/api/runs", json=spec).json()["id"]
+
+    def run() -> dict[str, Any]:
+        return client.get(f"/api/runs/{run_id}").json()
+
+    _wait(
+        lambda: run()["generation"] >= generation or run()["status"] != "running",
+        timeout_s,
+        f"generation {generation}",
+    )
+    return run_id, run, run()["status"] == "running"
+
+
 def run_with_node_loss(
     cluster: LoopbackCluster,
     spec: dict[str, Any],
@@ -277,47 +326,17 @@ def run_with_node_loss(
     at least one evaluation is lost with it.
 
     Returns:
-        ``{"status", "gait_table", "history", "retried_evaluations", "node_killed"}``.
+        ``{"status", "error", "gait_table", "history", "retried_evaluations", "node_killed"}``.
     """
-    process, url = start_service(
-        folder,
-        workers=cluster.nodes,
-        runs=1,
-        extra=["--executor", "ray", "--ray-address", cluster.address],
-        env=cluster.env,
-    )
-    try:
-        client = httpx.Client(base_url=url, timeout=30)
-        run_id = client.post("/api/runs", json=spec).json()["id"]
-
-        def run() -> dict[str, Any]:
-            return client.get(f"/api/runs/{run_id}").json()
-
-        _wait(
-            lambda: run()["generation"] >= kill_after_generation or run()["status"] != "running",
-            timeout_s,
-            f"generation {kill_after_generation}",
-        )
-        node_killed = run()["status"] == "running"
+    with _service_on(cluster, folder) as client:
+        run_id, run, node_killed = _started(client, spec, kill_after_generation, timeout_s)
         if node_killed:
             time.sleep(kill_delay_s)
             victim = cluster.workers[-1]
             _wait(lambda: victim.busy() or _ended(run()), timeout_s, "a task on the node")
             node_killed = victim.busy()
             victim.kill()
-        final = _wait(lambda: _ended(run()), timeout_s, "the end of the run")
-        best = client.get(f"/api/runs/{run_id}/best").json()
-        history = client.get(f"/api/runs/{run_id}/history").json()
-    finally:
-        stop_process(process, timeout_s=30.0)
-    return {
-        "status": final["status"],
-        "error": final.get("error"),
-        "gait_table": best.get("gait_table"),
-        "history": [_figures(line) for line in history],
-        "retried_evaluations": final["timings"]["retried_evaluations"],
-        "node_killed": node_killed,
-    }
+        return {**_outcome(client, run_id, timeout_s), "node_killed": node_killed}
 
 
 def run_with_head_loss(
@@ -339,34 +358,17 @@ def run_with_head_loss(
     Returns:
         ``{"status", "error", "gait_table", "history", "retried_evaluations", "head_killed",
         "executor_down_reported", "down_reported_after_s", "statuses_while_down",
-        "health_while_down"}``.
+        "health_while_down", "resumed_after_s"}``.
     """
-    process, url = start_service(
-        folder,
-        workers=cluster.nodes,
-        runs=1,
-        extra=["--executor", "ray", "--ray-address", cluster.address],
-        env=cluster.env,
-    )
     statuses: set[str] = set()
     health_statuses: set[str] = set()
-    reported_after: float | None = None
-    try:
-        client = httpx.Client(base_url=url, timeout=30)
-        run_id = client.post("/api/runs", json=spec).json()["id"]
-
-        def run() -> dict[str, Any]:
-            return client.get(f"/api/runs/{run_id}").json()
+    reported_after = resumed_after = None
+    with _service_on(cluster, folder) as client:
 
         def health() -> dict[str, Any]:
             return client.get("/api/health").json()
 
-        _wait(
-            lambda: run()["generation"] >= kill_after_generation or run()["status"] != "running",
-            timeout_s,
-            f"generation {kill_after_generation}",
-        )
-        head_killed = run()["status"] == "running"
+        run_id, run, head_killed = _started(client, spec, kill_after_generation, timeout_s)
         if head_killed:
             time.sleep(kill_delay_s)
             cluster.kill_head()
@@ -378,24 +380,19 @@ def run_with_head_loss(
                     reported_after = time.monotonic() - killed_at
                 statuses.add(run()["status"])
                 time.sleep(0.5)
+            restarted_at = time.monotonic()
             cluster.restart()
             _wait(lambda: health()["executor_up"], timeout_s, "the executor up again")
-        final = _wait(lambda: _ended(run()), timeout_s, "the end of the run")
-        best = client.get(f"/api/runs/{run_id}/best").json()
-        history = client.get(f"/api/runs/{run_id}/history").json()
-    finally:
-        stop_process(process, timeout_s=30.0)
+            resumed_after = time.monotonic() - restarted_at
+        got = _outcome(client, run_id, timeout_s)
     return {
-        "status": final["status"],
-        "error": final.get("error"),
-        "gait_table": best.get("gait_table"),
-        "history": [_figures(line) for line in history],
-        "retried_evaluations": final["timings"]["retried_evaluations"],
+        **got,
         "head_killed": head_killed,
         "executor_down_reported": reported_after is not None,
         "down_reported_after_s": None if reported_after is None else round(reported_after, 1),
         "statuses_while_down": sorted(statuses),
         "health_while_down": sorted(health_statuses),
+        "resumed_after_s": None if resumed_after is None else round(resumed_after, 1),
     }
 
 
@@ -434,6 +431,7 @@ def measure(spec: dict[str, Any], *, workers: int = 2, outage_s: float = 20.0) -
         "executor_down_reported": head["executor_down_reported"],
         "down_reported_after_s": head["down_reported_after_s"],
         "statuses_while_down": head["statuses_while_down"],
+        "head_back_after_restart_s": head["resumed_after_s"],
         "head_retried_evaluations": head["retried_evaluations"],
         "head_identical": _identical(head, reference),
         "wall_s": round(time.monotonic() - started, 1),

@@ -12,7 +12,6 @@ import dataclasses
 import math
 import threading
 import time
-import uuid
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,6 +25,7 @@ from hormodular.evolve.service.store import (
     GenerationRow,
     RunRecord,
     RunStore,
+    new_run_id,
     owner_is_dead,
 )
 
@@ -68,7 +68,7 @@ class MemoryRunStore(RunStore):
     ) -> RunRecord:
         """See :meth:`RunStore.create_run`."""
         record = RunRecord(
-            id=uuid.uuid4().hex[:12],
+            id=new_run_id(),
             spec=copy.deepcopy(dict(spec)),
             robot_name=robot_name,
             status=QUEUED,

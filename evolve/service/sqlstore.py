@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import time
-import uuid
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -47,6 +46,7 @@ from hormodular.evolve.service.store import (
     RunStore,
     StoreError,
     StoreUnavailable,
+    new_run_id,
     owner_is_dead,
 )
 
@@ -263,7 +263,7 @@ class SqlRunStore(RunStore):
     ) -> RunRecord:
         """See :meth:`RunStore.create_run`."""
         run = _Run(
-            id=uuid.uuid4().hex[:12],
+            id=new_run_id(),
             spec=json.dumps(dict(spec)),
             robot_name=robot_name,
             status=QUEUED,

@@ -42,6 +42,11 @@ def new_owner_id() -> str:
     return f"{socket.gethostname()}:{os.getpid()}:{uuid.uuid4().hex[:8]}"
 
 
+def new_run_id() -> str:
+    """A fresh run id: 12 hexadecimal digits."""
+    return uuid.uuid4().hex[:12]
+
+
 def owner_is_dead(owner: str) -> bool:
     """True when ``owner`` names a process on this host that no longer exists."""
     host, _, rest = owner.partition(":")

@@ -140,14 +140,18 @@ def test_the_curl_session_runs(tmp_path: Path) -> None:
 
 
 @pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="needs systemd-analyze")
-def test_the_systemd_unit_verifies(tmp_path: Path) -> None:
+def test_the_systemd_units_verify(tmp_path: Path) -> None:
     text = DOC.read_text(encoding="utf-8")
-    unit = text.split("```ini\n", 1)[1].split("```", 1)[0]
-    # The documented install prefix, pointed at this environment so ExecStart exists.
-    unit = unit.replace("/opt/hormodular/.venv", sys.prefix)
-    path = tmp_path / "hormodular-evolve.service"
-    path.write_text(unit, encoding="utf-8")
+    units = [block.split("```", 1)[0] for block in text.split("```ini\n")[1:]]
+    names = [unit.splitlines()[0].removeprefix("# /etc/systemd/system/") for unit in units]
+    assert names == ["ray-head.service", "ray-worker.service", "hormodular-evolve.service"]
+    paths = []
+    for name, unit in zip(names, units, strict=True):
+        # The documented install prefix, pointed at this environment so ExecStart exists.
+        path = tmp_path / name
+        path.write_text(unit.replace("/opt/hormodular/.venv", sys.prefix), encoding="utf-8")
+        paths.append(str(path))
     done = subprocess.run(
-        ["systemd-analyze", "verify", str(path)], capture_output=True, text=True, timeout=60
+        ["systemd-analyze", "verify", *paths], capture_output=True, text=True, timeout=60
     )
     assert done.returncode == 0, done.stdout + done.stderr

@@ -25,7 +25,14 @@ from hormodular.evolve.service.scheduler import (
     materialise_robot,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
-from hormodular.evolve.service.store import CANCELLED, DONE, QUEUED, RUNNING, StoreUnavailable
+from hormodular.evolve.service.store import (
+    CANCELLED,
+    DONE,
+    QUEUED,
+    RUNNING,
+    RunStore,
+    StoreUnavailable,
+)
 
 
 def negative_sphere(task: EvaluationTask) -> float:
@@ -63,15 +70,23 @@ def pool() -> Iterator[ResilientProcessPool]:
     opened.close()
 
 
-def make_scheduler(
-    store: SqlRunStore, pool: ResilientProcessPool, tmp_path: Path, **kw
-) -> Scheduler:
+def make_scheduler(store: RunStore, pool: ResilientProcessPool, tmp_path: Path, **kw) -> Scheduler:
     """A scheduler with the analytic fitness and no trajectory replay."""
     options = {"max_runs": 1, "fitness": negative_sphere, "trajectory": None, "poll_s": 0.05}
     return Scheduler(store, pool, robots_dir=tmp_path / "robots", **{**options, **kw})
 
 
-def wait_status(store: SqlRunStore, run_id: str, statuses: set[str], timeout_s: float = 60) -> None:
+def run_to_end(store: RunStore, pool: ResilientProcessPool, tmp_path: Path, run_id: str) -> None:
+    """Run the scheduler until the run is done or failed."""
+    scheduler = make_scheduler(store, pool, tmp_path)
+    scheduler.start()
+    try:
+        wait_status(store, run_id, {DONE, "failed"})
+    finally:
+        scheduler.stop()
+
+
+def wait_status(store: RunStore, run_id: str, statuses: set[str], timeout_s: float = 60) -> None:
     """Poll until the run has one of ``statuses``."""
     deadline = time.monotonic() + timeout_s
     while store.get_run(run_id).status not in statuses:
@@ -182,12 +197,7 @@ def test_uploaded_robot_run(store: SqlRunStore, pool: ResilientProcessPool, tmp_
     data = spec(generations=2)
     data["robot"] = robot.name
     run = store.create_run(data, robot_name=robot.name, robot_file=robot_to_yaml(robot))
-    scheduler = make_scheduler(store, pool, tmp_path)
-    scheduler.start()
-    try:
-        wait_status(store, run.id, {DONE, "failed"})
-    finally:
-        scheduler.stop()
+    run_to_end(store, pool, tmp_path, run.id)
     assert store.get_run(run.id).status == DONE, store.get_run(run.id).error
     quad_ids = {83521, 83522, 83523, 83524}  # the quad's legs (reference digest)
     assert quad_ids <= {int(row[0]) for row in store.best(run.id)["rows"]}
@@ -235,12 +245,7 @@ def test_a_commit_lost_with_its_connection_is_neither_repeated_nor_dropped(
     flaky, steady = FlakyStore(), MemoryRunStore()
     runs = [store.create_run(spec(), robot_name="tripod") for store in (flaky, steady)]
     for store, run in zip((flaky, steady), runs, strict=True):
-        scheduler = make_scheduler(store, pool, tmp_path)
-        scheduler.start()
-        try:
-            wait_status(store, run.id, {DONE, "failed"})
-        finally:
-            scheduler.stop()
+        run_to_end(store, pool, tmp_path, run.id)
     assert flaky.lost_commit and flaky.outage == 0
     assert flaky.get_run(runs[0].id).status == DONE
     history = [r.as_dict() | {"wall_s": 0} for r in flaky.history(runs[0].id)]
