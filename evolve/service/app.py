@@ -12,6 +12,7 @@ import dataclasses
 import json
 import logging
 import secrets
+import time
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
@@ -90,6 +91,37 @@ class ServiceError(HormodularError):
 
 
 # -- application state ---------------------------------------------------------------------
+class RunWatch:
+    """The runs' current records, read from the store at most once per ``max_age_s`` per run.
+
+    Every event stream of a run asks for the run's record each poll; with many clients that
+    was two database reads per stream and poll. The streams of one run now share one read
+    (single flight per run), and ask for the history only when a new generation is there.
+    Used from the event loop only.
+    """
+
+    def __init__(self, store: RunStore, max_age_s: float) -> None:
+        self._store = store
+        self._max_age_s = max_age_s
+        self._seen: dict[str, tuple[float, RunRecord | None]] = {}
+        self._locks: dict[str, asyncio.Lock] = {}
+
+    async def run(self, run_id: str) -> RunRecord | None:
+        """The run's record, at most ``max_age_s`` old; ``None`` when it does not exist."""
+        lock = self._locks.setdefault(run_id, asyncio.Lock())
+        async with lock:
+            seen = self._seen.get(run_id)
+            now = time.monotonic()
+            if seen is None or now - seen[0] >= self._max_age_s:
+                record = await run_in_threadpool(self._store.get_run, run_id)
+                seen = self._seen[run_id] = (time.monotonic(), record)
+                if len(self._seen) > 1000:  # forget runs nobody watches any more
+                    for old in [k for k, (t, _) in self._seen.items() if now - t > 60]:
+                        self._seen.pop(old, None)
+                        self._locks.pop(old, None)
+            return seen[1]
+
+
 @dataclass
 class ServiceContext:
     """What the routes need, built in the lifespan."""
@@ -99,6 +131,7 @@ class ServiceContext:
     scheduler: Scheduler
     executor: Executor
     backend: str
+    watch: RunWatch
 
 
 def open_store(url: str) -> RunStore:
@@ -138,7 +171,12 @@ def create_app(
             warm_up()  # workers boot while the server starts, not during the first run
         scheduler.start()
         app.state.service = ServiceContext(
-            settings, store, scheduler, executor, backend=store.backend
+            settings,
+            store,
+            scheduler,
+            executor,
+            backend=store.backend,
+            watch=RunWatch(store, settings.events_poll_s),
         )
         try:
             yield
@@ -523,16 +561,21 @@ def _api_router() -> APIRouter:
         """
         after = int(last_event_id) if last_event_id and last_event_id.isdigit() else 0
         while True:
-            rows = await run_in_threadpool(service.store.history, run.id, after=after)
-            for row in rows:
-                yield ServerSentEvent(
-                    event="generation", id=str(row.generation), data=row.as_dict()
-                )
-                after = row.generation
-            current = await run_in_threadpool(service.store.get_run, run.id)
-            if current is None or (current.status in FINAL_STATUSES and not rows):
-                final = summary(current) if current is not None else None
-                yield ServerSentEvent(event="end", data=final.model_dump() if final else None)
+            current = await service.watch.run(run.id)
+            if current is None:
+                yield ServerSentEvent(event="end", data=None)
+                return
+            final = current.status in FINAL_STATUSES
+            if current.generation > after or final:
+                # A final record means every generation is committed: this read gets the rest.
+                rows = await run_in_threadpool(service.store.history, run.id, after=after)
+                for row in rows:
+                    yield ServerSentEvent(
+                        event="generation", id=str(row.generation), data=row.as_dict()
+                    )
+                    after = row.generation
+            if final:
+                yield ServerSentEvent(event="end", data=summary(current).model_dump())
                 return
             await asyncio.sleep(service.settings.events_poll_s)
 
