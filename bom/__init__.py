@@ -27,14 +27,15 @@ from hormodular.bom.errors import BomError
 from hormodular.bom.render import FORMATS, render
 from hormodular.bom.report import BomReport, bom_report, build_report
 from hormodular.bom.sources import board_parts, cad_facts, cad_facts_from_parts, robot_facts
-from hormodular.bom.tree import Assembly, AssemblyTotal, Line, Part, PricedBom, price_tree
+from hormodular.bom.tree import AssemblyTotal, BomAssembly, BomPart, Line, PricedBom, price_tree
 
 __all__ = [
     "FORMATS",
-    "Assembly",
     "AssemblyTotal",
     "BoardParts",
+    "BomAssembly",
     "BomError",
+    "BomPart",
     "BomReport",
     "CadFacts",
     "Catalog",
@@ -43,7 +44,6 @@ __all__ = [
     "Kit",
     "KitPart",
     "Line",
-    "Part",
     "PriceBreak",
     "PricedBom",
     "PrintedPart",

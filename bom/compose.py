@@ -25,7 +25,7 @@ from decimal import Decimal
 from hormodular.bom.catalog import Catalog, CatalogItem, Kit
 from hormodular.bom.errors import BomError
 from hormodular.bom.money import format_money
-from hormodular.bom.tree import Assembly, Part
+from hormodular.bom.tree import BomAssembly, BomPart
 
 PRICINGS = ("catalog", "thesis")
 #: The servo appendix A priced; thesis pricing knows no other.
@@ -102,7 +102,7 @@ class CadFacts:
 class BoardParts:
     """The parts of one control board and where the list came from."""
 
-    parts: tuple[Part, ...]
+    parts: tuple[BomPart, ...]
     source: str
 
 
@@ -113,7 +113,7 @@ def boards_for(joint_count: int) -> int:
     return math.ceil(joint_count / JOINTS_PER_BOARD)
 
 
-def kit_parts(kit: Kit, catalog: Catalog, *, pricing: str) -> tuple[Part, ...]:
+def kit_parts(kit: Kit, catalog: Catalog, *, pricing: str) -> tuple[BomPart, ...]:
     """The parts of ``kit`` priced for ``pricing``."""
     return tuple(
         item_part(catalog.item(p.item), p.quantity, catalog=catalog, pricing=pricing)
@@ -121,7 +121,7 @@ def kit_parts(kit: Kit, catalog: Catalog, *, pricing: str) -> tuple[Part, ...]:
     )
 
 
-def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing: str) -> Part:
+def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing: str) -> BomPart:
     """A leaf for ``quantity`` of ``item``: thesis price fixed, or catalog breaks later."""
     if pricing == "thesis":
         if item.thesis_price is None:
@@ -130,14 +130,14 @@ def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing
                 source=catalog.source,
                 field=item.id,
             )
-        return Part(
+        return BomPart(
             item_id=item.id,
             name=item.name,
             quantity=quantity,
             basis=f"thesis appendix A {item.thesis_code}",
             unit_price=item.thesis_price,
         )
-    return Part(
+    return BomPart(
         item_id=item.id,
         name=item.name,
         quantity=quantity,
@@ -146,12 +146,12 @@ def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing
     )
 
 
-def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts) -> Part:
+def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts) -> BomPart:
     """A printed half priced from its mass (CAD or slicer) at the catalog's filament price."""
     filament = catalog.filament
     mass = cad.priced_mass_g(half, filament.density_g_cm3)
     shown = mass.quantize(Decimal("0.1"))
-    return Part(
+    return BomPart(
         item_id=f"printed:{half.name}",
         name=f"{label} ({half.name}, {shown} g {filament.material})",
         quantity=Decimal(1),
@@ -166,7 +166,7 @@ def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts)
 
 def module_assembly(
     *, servo: str, pricing: str, catalog: Catalog, cad: CadFacts | None, count: int
-) -> Assembly:
+) -> BomAssembly:
     """``count`` modules: printed halves, servo and fasteners."""
     servo_item = catalog.servo_item(servo)
     if pricing == "thesis":
@@ -198,36 +198,40 @@ def module_assembly(
             f"{cad.screw_count} M3 screws (CAD screw_count)"
         )
     servo_part = item_part(servo_item, Decimal(1), catalog=catalog, pricing=pricing)
-    return Assembly(
+    return BomAssembly(
         name=MODULE,
         quantity=count,
         children=(
-            Assembly("printed halves", 1, halves),
-            Assembly("servo", 1, (servo_part,)),
-            Assembly("fasteners", 1, fasteners),
+            BomAssembly("printed halves", 1, halves),
+            BomAssembly("servo", 1, (servo_part,)),
+            BomAssembly("fasteners", 1, fasteners),
         ),
         note=note,
     )
 
 
-def kit_parts_by_id(item_ids: tuple[str, ...], catalog: Catalog, pricing: str) -> tuple[Part, ...]:
+def kit_parts_by_id(
+    item_ids: tuple[str, ...], catalog: Catalog, pricing: str
+) -> tuple[BomPart, ...]:
     """One of each catalog item in ``item_ids``."""
     return tuple(
         item_part(catalog.item(i), Decimal(1), catalog=catalog, pricing=pricing) for i in item_ids
     )
 
 
-def shared_assembly(robot: RobotFacts, *, pricing: str, catalog: Catalog) -> Assembly:
+def shared_assembly(robot: RobotFacts, *, pricing: str, catalog: Catalog) -> BomAssembly:
     """One set of shared items per robot (plus link fasteners for catalog pricing)."""
     if pricing == "thesis":
         parts = kit_parts(catalog.kit("shared-thesis"), catalog, pricing=pricing)
-        return Assembly(SHARED, 1, parts, note="appendix A 1.3 as listed (40 screws and nuts)")
+        return BomAssembly(SHARED, 1, parts, note="appendix A 1.3 as listed (40 screws and nuts)")
     parts = kit_parts(catalog.kit("shared"), catalog, pricing=pricing)
     link_kit = kit_parts(catalog.kit("link-fasteners"), catalog, pricing=pricing)
-    children: tuple[Assembly | Part, ...] = parts
+    children: tuple[BomAssembly | BomPart, ...] = parts
     if robot.link_count:
-        children = (*parts, Assembly("link fasteners", robot.link_count, link_kit))
-    return Assembly(SHARED, 1, children, note=f"{robot.link_count} links x 4 M3x16 screws and nuts")
+        children = (*parts, BomAssembly("link fasteners", robot.link_count, link_kit))
+    return BomAssembly(
+        SHARED, 1, children, note=f"{robot.link_count} links x 4 M3x16 screws and nuts"
+    )
 
 
 def robot_tree(
@@ -239,7 +243,7 @@ def robot_tree(
     quantity: int,
     board: BoardParts,
     cad: CadFacts | None = None,
-) -> Assembly:
+) -> BomAssembly:
     """The BOM tree for ``quantity`` robots (the root's quantity).
 
     Raises:
@@ -259,6 +263,6 @@ def robot_tree(
     modules = module_assembly(
         servo=servo, pricing=pricing, catalog=catalog, cad=cad, count=robot.module_count
     )
-    boards = Assembly(BOARD, robot.board_count, board.parts, note=board.source)
+    boards = BomAssembly(BOARD, robot.board_count, board.parts, note=board.source)
     shared = shared_assembly(robot, pricing=pricing, catalog=catalog)
-    return Assembly(robot.name, quantity, (modules, boards, shared))
+    return BomAssembly(robot.name, quantity, (modules, boards, shared))

@@ -22,7 +22,7 @@ from hormodular.bom.compose import BoardParts, CadFacts, PrintedPart, RobotFacts
 from hormodular.bom.compose import kit_parts as _kit_parts
 from hormodular.bom.errors import BomError
 from hormodular.bom.money import decimal_from_float, parse_decimal
-from hormodular.bom.tree import Part
+from hormodular.bom.tree import BomPart
 
 log = logging.getLogger("hormodular.bom")
 
@@ -274,7 +274,7 @@ def _row_value(row: Any, name: str) -> Any:
     return None if value in (None, "") else value
 
 
-def pcb_board_parts(rows: list[Any], catalog: Catalog) -> tuple[Part, ...]:
+def pcb_board_parts(rows: list[Any], catalog: Catalog) -> tuple[BomPart, ...]:
     """Price the grouped lines of the PCB's BOM (``hormodular.pcb.BoardPart`` or mappings).
 
     A line is matched to the catalog by MPN, else by its appendix A line
@@ -285,7 +285,7 @@ def pcb_board_parts(rows: list[Any], catalog: Catalog) -> tuple[Part, ...]:
     Raises:
         BomError: a line has no catalog price (named by reference and MPN).
     """
-    parts: list[Part] = []
+    parts: list[BomPart] = []
     strip_pins: dict[str, int] = {}
     for row in rows:
         reference = str(_row_value(row, "reference") or _row_value(row, "references") or "?")

@@ -20,7 +20,7 @@ from hormodular.bom.money import round_cents
 
 
 @dataclass(frozen=True)
-class Part:
+class BomPart:
     """A leaf of the tree: ``quantity`` units of one item per parent assembly.
 
     ``unit_price`` None means "the catalog's price break for the order quantity";
@@ -37,12 +37,12 @@ class Part:
 
 
 @dataclass(frozen=True)
-class Assembly:
+class BomAssembly:
     """An inner node: ``quantity`` of these per parent, made of ``children``."""
 
     name: str
     quantity: int
-    children: tuple[Assembly | Part, ...]
+    children: tuple[BomAssembly | BomPart, ...]
     note: str = ""
 
 
@@ -90,7 +90,7 @@ class AssemblyTotal:
 class PricedBom:
     """Every line and subtotal of one order (``quantity`` robots)."""
 
-    tree: Assembly
+    tree: BomAssembly
     lines: tuple[Line, ...]
     assemblies: tuple[AssemblyTotal, ...]
     notes: tuple[str, ...] = field(default=())
@@ -107,21 +107,21 @@ class PricedBom:
 
 
 def iter_leaves(
-    node: Assembly, multiplier: int = 1, path: tuple[str, ...] = ()
-) -> Iterator[tuple[tuple[str, ...], Part, Decimal]]:
+    node: BomAssembly, multiplier: int = 1, path: tuple[str, ...] = ()
+) -> Iterator[tuple[tuple[str, ...], BomPart, Decimal]]:
     """Yield ``(path, part, quantity for the whole tree)`` for every leaf below ``node``.
 
     ``path`` lists the assembly names from the node's children down to the leaf's parent.
     """
     count = multiplier * node.quantity
     for child in node.children:
-        if isinstance(child, Part):
+        if isinstance(child, BomPart):
             yield path, child, child.quantity * count
         else:
             yield from iter_leaves(child, count, (*path, child.name))
 
 
-def price_tree(tree: Assembly, catalog: Catalog, *, notes: tuple[str, ...] = ()) -> PricedBom:
+def price_tree(tree: BomAssembly, catalog: Catalog, *, notes: tuple[str, ...] = ()) -> PricedBom:
     """Price every leaf of ``tree`` (its root quantity = robots ordered).
 
     Top-level children of the root are the assemblies that get subtotals; a part
@@ -157,7 +157,7 @@ def price_tree(tree: Assembly, catalog: Catalog, *, notes: tuple[str, ...] = ())
         )
     totals: list[AssemblyTotal] = []
     for child in tree.children:
-        count = child.quantity * tree.quantity if isinstance(child, Assembly) else tree.quantity
+        count = child.quantity * tree.quantity if isinstance(child, BomAssembly) else tree.quantity
         total = sum((ln.total for ln in lines if ln.assembly == child.name), Decimal(0))
         totals.append(
             AssemblyTotal(
@@ -165,7 +165,7 @@ def price_tree(tree: Assembly, catalog: Catalog, *, notes: tuple[str, ...] = ())
                 quantity=count,
                 unit_exact=total / count,
                 total_exact=total,
-                note=child.note if isinstance(child, Assembly) else "",
+                note=child.note if isinstance(child, BomAssembly) else "",
             )
         )
     return PricedBom(tree=tree, lines=tuple(lines), assemblies=tuple(totals), notes=notes)

@@ -28,7 +28,7 @@ def _module_factory(protocol: str) -> Callable[..., Any]:
     if protocol == "thesis":
         return Module
     if protocol == "general":
-        from hormodular.modules import module_exists
+        from hormodular.importable import module_exists
 
         if not module_exists("hormodular.controller.general_module"):
             raise ControllerError("the general protocol is not available yet", field="protocol")

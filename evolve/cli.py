@@ -13,7 +13,7 @@ from typing import Any
 from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
-from hormodular.modules import module_exists
+from hormodular.importable import module_exists
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

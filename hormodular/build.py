@@ -13,7 +13,7 @@ import importlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from hormodular.modules import module_exists
+from hormodular.importable import module_exists
 
 #: Build stages in data-flow order.
 BUILD_STAGES: tuple[str, ...] = (

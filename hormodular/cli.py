@@ -20,7 +20,7 @@ from collections.abc import Iterator, Sequence
 
 from hormodular import __version__
 from hormodular.errors import HormodularError
-from hormodular.modules import module_exists
+from hormodular.importable import module_exists
 
 #: Modules that add commands, in the order their commands are listed.
 COMMAND_MODULES: tuple[str, ...] = (

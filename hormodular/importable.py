@@ -1,4 +1,4 @@
-"""Look up optional modules (command groups, build stages) without importing them."""
+"""Ask whether a Python module can be imported, without importing it."""
 
 from __future__ import annotations
 
