@@ -15,7 +15,7 @@ import secrets
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Annotated, Any, Literal
 
 import platformdirs
@@ -374,10 +374,17 @@ def detail(run: RunRecord) -> RunDetail:
 
 
 # -- creating runs -------------------------------------------------------------------------
-async def _read_request(request: Request, settings: ServiceSettings) -> tuple[RunRequest, bytes]:
-    """The run request from a JSON body or a multipart form (fields + ``robot_file``)."""
+async def _read_request(
+    request: Request, settings: ServiceSettings
+) -> tuple[RunRequest, bytes, str | None]:
+    """The run request from a JSON body or a multipart form (fields + ``robot_file``).
+
+    Returns:
+        ``(request, uploaded bytes, uploaded file name)``.
+    """
     content_type = request.headers.get("content-type", "")
     upload = b""
+    filename: str | None = None
     if content_type.startswith("multipart/form-data"):
         form = await request.form(
             max_files=1, max_fields=20, max_part_size=settings.max_upload_bytes + 1
@@ -388,6 +395,7 @@ async def _read_request(request: Request, settings: ServiceSettings) -> tuple[Ru
                 if isinstance(value, str):
                     raise invalid("robot_file", "must be a file upload")
                 upload = await value.read(settings.max_upload_bytes + 1)
+                filename = value.filename
             elif key == "bounds" and isinstance(value, str) and value:
                 try:
                     raw[key] = json.loads(value)
@@ -406,7 +414,7 @@ async def _read_request(request: Request, settings: ServiceSettings) -> tuple[Ru
     if len(upload) > settings.max_upload_bytes:
         raise HTTPException(413, f"robot file larger than {settings.max_upload_bytes} bytes")
     try:
-        return RunRequest.model_validate(payload), upload
+        return RunRequest.model_validate(payload), upload, filename
     except ValidationError as error:
         raise RequestValidationError(
             [{**e, "loc": ("body", *e["loc"])} for e in error.errors(include_url=False)]
@@ -432,23 +440,32 @@ def _check_budget(body: RunRequest, settings: ServiceSettings) -> None:
         )
 
 
-def _parse_upload(data: bytes) -> tuple[str, str]:
-    """Validate an uploaded robot file; return ``(robot name, normalised YAML)``."""
-    from hormodular.robots import parse_robot_xml, parse_robot_yaml, robot_to_yaml
+def _upload_source(filename: str | None) -> str:
+    """The name an upload's errors are reported under: its file name without folders."""
+    name = PurePosixPath((filename or "").replace("\\", "/")).name
+    printable = name.isprintable() and 0 < len(name) <= 100
+    return name if printable else "robot_file"
+
+
+def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
+    """Validate an uploaded robot file; return ``(robot name, normalised YAML)``.
+
+    The checks and messages are the CLI's for a file of the same name and bytes.
+    """
+    from hormodular.robots import robot_from_bytes, robot_to_yaml
 
     try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        raise invalid("robot_file", "not UTF-8 text") from None
-    parse = parse_robot_xml if text.lstrip().startswith("<") else parse_robot_yaml
-    try:
-        robot = parse(text, source="robot_file", default_name="uploaded-robot")
+        robot = robot_from_bytes(
+            data, source=_upload_source(filename), default_name="uploaded-robot"
+        )
     except HormodularError as error:
         raise invalid("robot_file", error.message) from None
     return robot.name, robot_to_yaml(robot)
 
 
-def _create(body: RunRequest, upload: bytes, service: ServiceContext) -> RunRecord:
+def _create(
+    body: RunRequest, upload: bytes, filename: str | None, service: ServiceContext
+) -> RunRecord:
     """Validate the request against the engine and store the run (runs in a thread)."""
     from hormodular.evolve.errors import EvolveError
     from hormodular.evolve.runner import RunSpec
@@ -456,7 +473,7 @@ def _create(body: RunRequest, upload: bytes, service: ServiceContext) -> RunReco
 
     robot_yaml: str | None = None
     if upload:
-        robot_name, robot_yaml = _parse_upload(upload)
+        robot_name, robot_yaml = _parse_upload(upload, filename)
         robot = str(materialise_robot(robot_yaml, service.settings.robots_dir))
     elif body.robot is None:
         raise invalid("robot", "give a bundled robot name or upload a robot_file")
@@ -541,9 +558,9 @@ def _api_router() -> APIRouter:
     )
     async def create_run(request: Request, service: Context) -> RunSummary:
         """Queue a run: JSON :class:`RunRequest`, or a form with an uploaded ``robot_file``."""
-        body, upload = await _read_request(request, service.settings)
+        body, upload, filename = await _read_request(request, service.settings)
         _check_budget(body, service.settings)
-        run = await run_in_threadpool(_create, body, upload, service)
+        run = await run_in_threadpool(_create, body, upload, filename, service)
         service.scheduler.wake()
         return summary(run)
 

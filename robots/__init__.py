@@ -4,7 +4,12 @@
 ``load_robot("original.xml")`` returns a validated, tree-shaped :class:`Robot`.
 """
 
-from hormodular.robots.library import bundled_robot_names, bundled_robot_text, load_robot
+from hormodular.robots.library import (
+    bundled_robot_names,
+    bundled_robot_text,
+    load_robot,
+    robot_from_bytes,
+)
 from hormodular.robots.model import (
     CONNECTOR_NAMES,
     Link,
@@ -30,5 +35,6 @@ __all__ = [
     "parse_robot_yaml",
     "read_robot_xml",
     "read_robot_yaml",
+    "robot_from_bytes",
     "robot_to_yaml",
 ]

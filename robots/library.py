@@ -6,9 +6,10 @@ import os
 from importlib import resources
 from pathlib import Path
 
+from hormodular.inputs import check_size, decode_text
 from hormodular.robots.model import Robot, RobotFileError
 from hormodular.robots.native import parse_robot_yaml, read_robot_yaml
-from hormodular.robots.xml_reader import read_robot_xml
+from hormodular.robots.xml_reader import parse_robot_xml, read_robot_xml
 
 #: Bundled robots in the order ``hormodular robots`` lists them.
 BUNDLED_ROBOTS: tuple[str, ...] = (
@@ -70,3 +71,17 @@ def load_robot(name_or_path: str | os.PathLike[str]) -> Robot:
         "(or give a path to a .yaml or .xml file)",
         source=text,
     )
+
+
+def robot_from_bytes(data: bytes, *, source: str, default_name: str) -> Robot:
+    """A robot from the bytes of a file (an upload): XML when it starts with ``<``, else YAML.
+
+    The same steps and messages as :func:`load_robot` for a file of those bytes.
+
+    Raises:
+        RobotFileError: too large, not UTF-8, malformed or an invalid robot.
+    """
+    check_size(data, source=source, error=RobotFileError)
+    text = decode_text(data, source=source, error=RobotFileError)
+    parse = parse_robot_xml if text.lstrip().startswith("<") else parse_robot_yaml
+    return parse(text, source=source, default_name=default_name)

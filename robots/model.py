@@ -19,6 +19,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hormodular.errors import HormodularError
+from hormodular.inputs import read_text
 
 #: Connector names in index order.
 CONNECTOR_NAMES: tuple[str, str, str, str] = ("front", "right", "back", "left")
@@ -33,15 +34,13 @@ class RobotFileError(HormodularError):
 
 
 def read_robot_text(file: Path) -> str:
-    """The UTF-8 text of a robot file.
+    """The UTF-8 text of a robot file (size-limited; a BOM accepted).
 
     Raises:
-        RobotFileError: the file cannot be read (named, with the OS reason).
+        RobotFileError: the file cannot be read (named, with the OS reason), is too
+            large, or holds a byte that is not UTF-8 (named by line and column).
     """
-    try:
-        return file.read_text(encoding="utf-8")
-    except OSError as error:
-        raise RobotFileError(f"cannot read: {error.strerror}", source=str(file)) from None
+    return read_text(file, error=RobotFileError, what="robot file")
 
 
 def connector_index(value: object, *, source: str | None, field_name: str) -> int:

@@ -15,36 +15,79 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
+from pydantic import BeforeValidator, Field
 
+from hormodular.inputs import InputModel, Text, parse_yaml, validate
 from hormodular.robots.model import CONNECTOR_NAMES, Robot, RobotFileError, read_robot_text
-from hormodular.robots.validate import RawLink, RawModule, build_robot
+from hormodular.robots.validate import (
+    Connector,
+    ModuleIndex,
+    QuarterTurn,
+    RawLink,
+    RawModule,
+    build_robot,
+)
 
-_TOP_KEYS = {"name", "metadata", "modules", "links"}
-_MODULE_KEYS = {"index", "roll", "pitch", "yaw"}
-_LINK_KEYS = {"module", "connector", "remote_module", "remote_connector"}
+
+def _metadata_text(value: object) -> object:
+    if isinstance(value, dict | list) or value is None:
+        raise ValueError(f"metadata values are text, got {type(value).__name__}")
+    return str(value)
 
 
-def _check_keys(
-    record: object, allowed: set[str], required: set[str], *, source: str, field: str
-) -> dict[str, Any]:
-    if not isinstance(record, dict):
-        raise RobotFileError(
-            f"expected a mapping, got {type(record).__name__}", source=source, field=field
+class ModuleEntry(InputModel):
+    """One module: its index and orientation (degrees, multiples of 90)."""
+
+    index: ModuleIndex
+    roll: QuarterTurn = 0.0
+    pitch: QuarterTurn = 0.0
+    yaw: QuarterTurn = 0.0
+
+
+class LinkEntry(InputModel):
+    """One link: a connector of a module mated with a connector of another."""
+
+    module: ModuleIndex
+    connector: Connector
+    remote_module: ModuleIndex
+    remote_connector: Connector
+
+
+class RobotDocument(InputModel):
+    """A native robot file (docs/robots.md): modules, links, a name and metadata."""
+
+    name: Text | None = Field(None, description="robot name (default: the file name)")
+    metadata: dict[str, Annotated[str, BeforeValidator(_metadata_text)]] | None = None
+    modules: list[ModuleEntry] = Field(min_length=1)
+    links: list[LinkEntry] | None = None
+
+
+def robot_from_document(document: RobotDocument, *, source: str, default_name: str) -> Robot:
+    """The robot of a validated file, after the graph checks of :func:`build_robot`."""
+    modules = [
+        RawModule(m.index, m.roll, m.pitch, m.yaw, where=f"modules[{position}]")
+        for position, m in enumerate(document.modules)
+    ]
+    links = [
+        RawLink(
+            entry.module,
+            entry.connector,
+            entry.remote_module,
+            entry.remote_connector,
+            where=f"links[{position}] (module {entry.module})",
         )
-    unknown = sorted(str(k) for k in record if k not in allowed)
-    if unknown:
-        raise RobotFileError(
-            f"unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}",
-            source=source,
-            field=field,
-        )
-    missing = sorted(required - set(record))
-    if missing:
-        raise RobotFileError(f"missing key(s) {', '.join(missing)}", source=source, field=field)
-    return record
+        for position, entry in enumerate(document.links or ())
+    ]
+    return build_robot(
+        document.name or default_name,
+        modules,
+        links,
+        metadata=document.metadata,
+        source=source,
+    )
 
 
 def parse_robot_yaml(text: str, *, source: str, default_name: str) -> Robot:
@@ -53,67 +96,9 @@ def parse_robot_yaml(text: str, *, source: str, default_name: str) -> Robot:
     Raises:
         RobotFileError: malformed YAML or any validation problem.
     """
-    try:
-        document = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark is not None else None
-        raise RobotFileError(f"not valid YAML: {error}", source=source, field=where) from None
-    top = _check_keys(document, _TOP_KEYS, {"modules"}, source=source, field="top level")
-    name = top.get("name", default_name)
-    if not isinstance(name, str) or not name.strip():
-        raise RobotFileError("name must be a non-empty string", source=source, field="name")
-    metadata = top.get("metadata") or {}
-    if not isinstance(metadata, dict):
-        raise RobotFileError("metadata must be a mapping", source=source, field="metadata")
-    for key, value in metadata.items():
-        if isinstance(value, dict | list) or value is None:
-            raise RobotFileError(
-                f"metadata values are text, got {type(value).__name__}",
-                source=source,
-                field=f"metadata.{key}",
-            )
-    modules_raw = top["modules"]
-    if not isinstance(modules_raw, list):
-        raise RobotFileError("modules must be a list", source=source, field="modules")
-    links_raw = top.get("links") or []
-    if not isinstance(links_raw, list):
-        raise RobotFileError("links must be a list", source=source, field="links")
-    modules = []
-    for position, record in enumerate(modules_raw):
-        where = f"modules[{position}]"
-        entry = _check_keys(record, _MODULE_KEYS, {"index"}, source=source, field=where)
-        modules.append(
-            RawModule(
-                index=entry["index"],
-                roll=entry.get("roll", 0),
-                pitch=entry.get("pitch", 0),
-                yaw=entry.get("yaw", 0),
-                where=where,
-            )
-        )
-    links = []
-    for position, record in enumerate(links_raw):
-        entry = _check_keys(
-            record, _LINK_KEYS, _LINK_KEYS, source=source, field=f"links[{position}]"
-        )
-        where = f"links[{position}] (module {entry['module']})"
-        links.append(
-            RawLink(
-                module=entry["module"],
-                connector=entry["connector"],
-                remote_module=entry["remote_module"],
-                remote_connector=entry["remote_connector"],
-                where=where,
-            )
-        )
-    return build_robot(
-        name.strip(),
-        modules,
-        links,
-        metadata={str(k): str(v) for k, v in metadata.items()},
-        source=source,
-    )
+    data = parse_yaml(text, source=source, error=RobotFileError)
+    document = validate(RobotDocument, data, source=source, error=RobotFileError)
+    return robot_from_document(document, source=source, default_name=default_name)
 
 
 def read_robot_yaml(path: str | os.PathLike[str]) -> Robot:

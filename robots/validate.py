@@ -1,15 +1,21 @@
-"""Turn raw module and link records (from YAML or XML) into a validated :class:`Robot`.
+"""The robot checks a schema cannot state, and the field types robot files share.
 
-Every problem raises :class:`RobotFileError` naming the file, the module and the field.
+:func:`build_robot` takes module and link records already typed by a format's model
+(``robots/native.py``, ``robots/xml_reader.py``) and checks the graph: indices, links,
+connectors used twice and the tree shape. Every problem raises :class:`RobotFileError`
+naming the file, the module and the field.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Annotated
 
+from pydantic import AfterValidator, BeforeValidator, Field, WithJsonSchema
+
+from hormodular.inputs import Integer, Number
 from hormodular.robots.model import (
     CONNECTOR_NAMES,
     Link,
@@ -20,82 +26,62 @@ from hormodular.robots.model import (
 )
 
 
+def _quarter_turn(degrees: float) -> float:
+    """A multiple of 90 degrees, normalised to [0, 360)."""
+    quarter_turns = degrees / 90.0
+    if abs(quarter_turns - round(quarter_turns)) > 1e-9:
+        raise ValueError(f"orientation {degrees:.15g} deg is not a multiple of 90 deg")
+    return float((round(quarter_turns) % 4) * 90)
+
+
+def _connector(value: object) -> int:
+    try:
+        return connector_index(value, source=None, field_name="connector")
+    except RobotFileError as error:
+        raise ValueError(error.problem) from None
+
+
+_CONNECTOR_SCHEMA = {
+    "anyOf": [
+        {"enum": list(CONNECTOR_NAMES)},
+        {"type": "integer", "minimum": 0, "maximum": 3},
+    ],
+    "description": "front, right, back, left (or 0..3)",
+}
+
+#: A module index, 0..n-1.
+ModuleIndex = Annotated[Integer, Field(ge=0)]
+#: An angle in degrees, a multiple of 90, stored normalised to [0, 360).
+QuarterTurn = Annotated[
+    Number, AfterValidator(_quarter_turn), Field(description="degrees, a multiple of 90")
+]
+#: A connector name (case-insensitive) or number, stored as its index 0..3.
+Connector = Annotated[int, BeforeValidator(_connector), WithJsonSchema(_CONNECTOR_SCHEMA)]
+
+
 @dataclass(frozen=True)
 class RawModule:
-    """A module as read from a file, before validation.
+    """A module as typed by a format's model, before the graph checks.
 
     ``where`` names it in error messages (``modules[3]`` or ``Module 3``).
     """
 
-    index: object
-    roll: object
-    pitch: object
-    yaw: object
+    index: int
+    roll_deg: float
+    pitch_deg: float
+    yaw_deg: float
     where: str
 
 
 @dataclass(frozen=True)
 class RawLink:
-    """A link as read from a file: connector values are still names or numbers."""
+    """A link as typed by a format's model: connectors are indices 0..3."""
 
-    module: object
-    connector: object
-    remote_module: object
-    remote_connector: object
+    module: int
+    connector: int
+    remote_module: int
+    remote_connector: int
     where: str
-
-
-def _integer(value: object, *, source: str | None, field: str) -> int:
-    if isinstance(value, bool):
-        raise RobotFileError(f"expected an integer, got {value!r}", source=source, field=field)
-    if isinstance(value, int):
-        return value
-    if isinstance(value, float) and value.is_integer():
-        return int(value)
-    if isinstance(value, str):
-        try:
-            return int(value.strip())
-        except ValueError:
-            pass
-    raise RobotFileError(f"expected an integer, got {value!r}", source=source, field=field)
-
-
-def normalised_quarter_turn(value: object, *, source: str | None, field: str) -> float:
-    """An angle in degrees that must be a multiple of 90, normalised to [0, 360).
-
-    Raises:
-        RobotFileError: not a number, not finite, or not a multiple of 90.
-    """
-    if isinstance(value, bool):
-        raise RobotFileError(
-            f"expected an angle in degrees, got {value!r}", source=source, field=field
-        )
-    number: float
-    if isinstance(value, int | float):
-        number = float(value)
-    elif isinstance(value, str):
-        try:
-            number = float(value.strip())
-        except ValueError:
-            raise RobotFileError(
-                f"expected an angle in degrees, got {value!r}", source=source, field=field
-            ) from None
-    else:
-        raise RobotFileError(
-            f"expected an angle in degrees, got {value!r}", source=source, field=field
-        )
-    if not math.isfinite(number):
-        raise RobotFileError(f"angle {number} is not finite", source=source, field=field)
-    quarter_turns = number / 90.0
-    if abs(quarter_turns - round(quarter_turns)) > 1e-9:
-        raise RobotFileError(
-            f"orientation {number:.15g} deg is not a multiple of 90 deg", source=source, field=field
-        )
-    return float((round(quarter_turns) % 4) * 90)
-
-
-def _connector(value: object, *, source: str | None, field: str) -> int:
-    return connector_index(value, source=source, field_name=field)
 
 
 def build_robot(
@@ -108,11 +94,10 @@ def build_robot(
 ) -> Robot:
     """Validate raw records and return the robot.
 
-    Checks: duplicate or non-contiguous module indices, angles that are not multiples of
-    90, unknown connector names, links to missing modules or to the module itself, a
-    connector used twice, contradictory reverse links, a disconnected robot and cycles
-    (the hormone model needs a tree). A link written twice (once from each side) with the
-    same partners is accepted and kept once.
+    Checks: duplicate or non-contiguous module indices, links to missing modules or to
+    the module itself, a connector used twice, contradictory reverse links, a
+    disconnected robot and cycles (the hormone model needs a tree). A link written twice
+    (once from each side) with the same partners is accepted and kept once.
 
     Raises:
         RobotFileError: the first problem found.
@@ -121,16 +106,11 @@ def build_robot(
         raise RobotFileError("a robot needs at least one module", source=source, field="modules")
     specs: dict[int, ModuleSpec] = {}
     for raw in modules:
-        index = _integer(raw.index, source=source, field=f"{raw.where}.index")
-        if index in specs:
-            raise RobotFileError(f"duplicate module index {index}", source=source, field=raw.where)
-        where = f"module {index}"
-        specs[index] = ModuleSpec(
-            index=index,
-            roll_deg=normalised_quarter_turn(raw.roll, source=source, field=f"{where}.roll"),
-            pitch_deg=normalised_quarter_turn(raw.pitch, source=source, field=f"{where}.pitch"),
-            yaw_deg=normalised_quarter_turn(raw.yaw, source=source, field=f"{where}.yaw"),
-        )
+        if raw.index in specs:
+            raise RobotFileError(
+                f"duplicate module index {raw.index}", source=source, field=raw.where
+            )
+        specs[raw.index] = ModuleSpec(raw.index, raw.roll_deg, raw.pitch_deg, raw.yaw_deg)
     expected = set(range(len(specs)))
     if set(specs) != expected:
         missing = sorted(expected - set(specs))
@@ -145,13 +125,8 @@ def build_robot(
     written_at: dict[tuple[int, int], str] = {}
     kept: list[Link] = []
     for raw in links:
-        module = _integer(raw.module, source=source, field=f"{raw.where}.module")
-        remote = _integer(raw.remote_module, source=source, field=f"{raw.where}.remote_module")
-        where = raw.where
-        connector = _connector(raw.connector, source=source, field=f"{where}.connector")
-        remote_connector = _connector(
-            raw.remote_connector, source=source, field=f"{where}.remote_connector"
-        )
+        module, remote, where = raw.module, raw.remote_module, raw.where
+        connector, remote_connector = raw.connector, raw.remote_connector
         for index, role in ((module, "module"), (remote, "remote_module")):
             if index not in specs:
                 raise RobotFileError(

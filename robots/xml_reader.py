@@ -10,20 +10,113 @@ original and is ignored: relative orientations are computed from the modules'
 from __future__ import annotations
 
 import os
-import xml.etree.ElementTree as ElementTree
 from pathlib import Path
+from typing import Annotated
 
+from lxml import etree
+from pydantic import BeforeValidator, Field
+
+from hormodular.inputs import InputModel, parse_xml, validate
 from hormodular.robots.model import CONNECTOR_NAMES, Robot, RobotFileError, read_robot_text
-from hormodular.robots.validate import RawLink, RawModule, build_robot
+from hormodular.robots.validate import Connector, QuarterTurn, RawLink, RawModule, build_robot
 
 # Global settings of the original file that are kept as metadata.
 _METADATA_TAGS = ("simulationFile", "gaitTableFolder", "frequencyTable", "serialPort")
 
 
-def _text(element: ElementTree.Element | None) -> str | None:
+def _number_text(value: object) -> object:
+    """XML holds text: ``" 90 "`` is the number 90; anything else is left to the type."""
+    if isinstance(value, str):
+        try:
+            number = float(value.strip())
+        except ValueError:
+            raise ValueError(f"expected a number, got {value!r}") from None
+        return int(number) if number.is_integer() and abs(number) < 2**53 else number
+    return value
+
+
+#: A number written as element text or an attribute.
+_XmlIndex = Annotated[int, BeforeValidator(_number_text), Field(ge=0, strict=True)]
+_XmlAngle = Annotated[QuarterTurn, BeforeValidator(_number_text)]
+
+
+class XmlOrientation(InputModel):
+    """``<Orientation>``: roll, pitch, yaw in degrees (missing ones are 0)."""
+
+    Roll: _XmlAngle = 0.0
+    Pitch: _XmlAngle = 0.0
+    Yaw: _XmlAngle = 0.0
+
+
+class XmlConnection(InputModel):
+    """``<front connectedTo="1" connector="back" orientation="0"/>`` (orientation ignored)."""
+
+    connectedTo: _XmlIndex
+    connector: Connector
+    orientation: str | None = None
+
+
+class XmlConnections(InputModel):
+    """``<Connections>``: at most one connection per connector."""
+
+    front: XmlConnection | None = None
+    right: XmlConnection | None = None
+    back: XmlConnection | None = None
+    left: XmlConnection | None = None
+
+
+class XmlModule(InputModel):
+    """``<Module>``: its joint index, orientation and connections."""
+
+    Joint: _XmlIndex
+    Orientation: XmlOrientation = XmlOrientation()
+    Connections: XmlConnections = XmlConnections()
+
+
+class XmlRobot(InputModel):
+    """``<ModularRobot name="...">`` with its modules."""
+
+    name: str | None = None
+    Module: list[XmlModule] = Field(min_length=1)
+
+
+def _text(element: etree._Element | None) -> str | None:
     if element is None or element.text is None:
         return None
     return element.text.strip()
+
+
+def _fields(element: etree._Element, tags: tuple[str, ...]) -> dict[str, str]:
+    return {tag: value for tag in tags if (value := _text(element.find(tag))) is not None}
+
+
+def _connections(element: etree._Element, *, source: str, where: str) -> dict[str, dict]:
+    connections: dict[str, dict] = {}
+    for child in element.iterchildren(tag=etree.Element):
+        name = str(child.tag).lower()
+        if name in connections:
+            raise RobotFileError(
+                f"connector {name} written twice", source=source, field=f"{where}.Connections"
+            )
+        connections[name] = {key: value.strip() for key, value in child.attrib.items()}
+    return connections
+
+
+def _document(root: etree._Element, *, source: str) -> dict:
+    """The plain data of ``<ModularRobot>``, shaped as :class:`XmlRobot` (text values)."""
+    modules = []
+    for position, element in enumerate(root.iterchildren(tag="Module")):
+        joint = _text(element.find("Joint"))
+        where = f"Module {joint if joint is not None else f'#{position + 1}'}"
+        module: dict = {} if joint is None else {"Joint": joint}
+        orientation = element.find("Orientation")
+        if orientation is not None:
+            module["Orientation"] = _fields(orientation, ("Roll", "Pitch", "Yaw"))
+        connections = element.find("Connections")
+        if connections is not None:
+            module["Connections"] = _connections(connections, source=source, where=where)
+        modules.append(module)
+    return {"name": root.get("name"), "Module": modules}
 
 
 def parse_robot_xml(text: str, *, source: str, default_name: str) -> Robot:
@@ -32,58 +125,39 @@ def parse_robot_xml(text: str, *, source: str, default_name: str) -> Robot:
     Raises:
         RobotFileError: malformed XML (with line and column) or an invalid robot.
     """
-    try:
-        root = ElementTree.fromstring(text)
-    except ElementTree.ParseError as error:
-        line, column = error.position
-        raise RobotFileError(
-            f"malformed XML, {str(error).split(':')[0]} (is every <Module> closed with </Module>?)",
-            source=source,
-            field=f"line {line} column {column + 1}",
-        ) from None
+    root = parse_xml(
+        text,
+        source=source,
+        error=RobotFileError,
+        hint="(is every <Module> closed with </Module>?)",
+    )
     if root.tag != "ModularRobot":
         raise RobotFileError(
             f"root element is <{root.tag}>, expected <ModularRobot>", source=source, field="root"
         )
-    name = (root.get("name") or default_name).strip()
+    if root.find("Module") is None:
+        raise RobotFileError("no <Module> elements", source=source, field="ModularRobot")
+    document = validate(
+        XmlRobot, _document(root, source=source), source=source, error=RobotFileError
+    )
     metadata = {"format": "hormodular XML (original project)"}
-    for tag in _METADATA_TAGS:
-        value = _text(root.find(tag))
-        if value:
-            metadata[tag] = value
+    metadata |= {tag: value for tag, value in _fields(root, _METADATA_TAGS).items() if value}
     modules: list[RawModule] = []
     links: list[RawLink] = []
-    for position, element in enumerate(root.findall("Module")):
-        joint = _text(element.find("Joint"))
-        where = f"Module {joint if joint is not None else f'#{position + 1}'}"
-        if joint is None:
-            raise RobotFileError("missing <Joint>", source=source, field=where)
-        orientation = element.find("Orientation")
-        angles = {}
-        for tag in ("Roll", "Pitch", "Yaw"):
-            value = _text(orientation.find(tag)) if orientation is not None else None
-            angles[tag] = value if value is not None else 0
-        modules.append(RawModule(joint, angles["Roll"], angles["Pitch"], angles["Yaw"], where))
-        connections = element.find("Connections")
-        for child in list(connections) if connections is not None else []:
-            field = f"{where}.Connections.{child.tag}"
-            connected_to = (child.get("connectedTo") or "").strip()
-            remote_connector = (child.get("connector") or "").strip()
-            if child.tag.lower() not in CONNECTOR_NAMES:
-                raise RobotFileError(
-                    f"unknown connector <{child.tag}>; use one of {', '.join(CONNECTOR_NAMES)}",
-                    source=source,
-                    field=field,
+    for module in document.Module:
+        where = f"Module {module.Joint}"
+        angles = module.Orientation
+        modules.append(RawModule(module.Joint, angles.Roll, angles.Pitch, angles.Yaw, where))
+        for index, name in enumerate(CONNECTOR_NAMES):
+            connection = getattr(module.Connections, name)
+            if connection is not None:
+                field = f"{where}.Connections.{name}"
+                links.append(
+                    RawLink(
+                        module.Joint, index, connection.connectedTo, connection.connector, field
+                    )
                 )
-            if not connected_to or not remote_connector:
-                raise RobotFileError(
-                    "connection needs connectedTo and connector attributes",
-                    source=source,
-                    field=field,
-                )
-            links.append(RawLink(joint, child.tag, connected_to, remote_connector, field))
-    if not modules:
-        raise RobotFileError("no <Module> elements", source=source, field="ModularRobot")
+    name = (document.name or "").strip() or default_name
     return build_robot(name, modules, links, metadata=metadata, source=source)
 
 

@@ -55,7 +55,7 @@ def test_unknown_connector_name(tmp_path: Path) -> None:
     )
     error = _error(path)
     assert "top" in error.problem and "front" in error.problem
-    assert error.field == "links[0] (module 0).connector"
+    assert error.field == "links[0].connector"
 
 
 def test_link_to_missing_module(tmp_path: Path) -> None:
@@ -167,7 +167,7 @@ links:
     )
     error = _error(path)
     assert "45" in error.problem and "multiple of 90" in error.problem
-    assert error.field == "module 1.pitch"
+    assert error.field == "modules[1].pitch"
 
 
 def test_nearly_90_is_refused_and_printed_as_written(tmp_path: Path) -> None:
@@ -183,7 +183,7 @@ links:
     )
     error = _error(path)
     assert error.problem == "orientation 90.0000001 deg is not a multiple of 90 deg"
-    assert error.field == "module 1.yaw"
+    assert error.field == "modules[1].yaw"
 
 
 def test_duplicate_module_index(tmp_path: Path) -> None:

@@ -61,4 +61,4 @@ def test_xml_errors_name_the_module(tmp_path: Path) -> None:
     )
     with pytest.raises(RobotFileError) as caught:
         load_robot(path)
-    assert caught.value.field == "Module 0.Connections.top"
+    assert caught.value.field == "Module[0].Connections.top"

@@ -1,0 +1,253 @@
+"""Plain data in, a typed model out: the pydantic base model, field types and the one adapter.
+
+Every input format is an :class:`InputModel` (unknown keys refused) whose fields use the
+types below, so a boolean never passes for a number and NaN/infinity never pass at all.
+:func:`validate` runs the model and turns every :class:`pydantic.ValidationError` of a
+file into one error of the caller's class, naming each bad field by its dotted path
+(``tabs.width_mm``, ``horns[1].arm_length_mm``) and suggesting the closest known key
+for a misspelt one.
+"""
+
+from __future__ import annotations
+
+import difflib
+import types
+import typing
+from collections.abc import Mapping, Sequence
+from typing import Annotated, Any, TypeVar
+
+from pydantic import (
+    AllowInfNan,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    ValidationError,
+)
+from pydantic import Strict as _Strict
+
+from hormodular.errors import HormodularError
+
+M = TypeVar("M", bound=BaseModel)
+
+#: A finite number (an integer is accepted; a boolean, a string, NaN or infinity is not).
+Number = Annotated[float, _Strict(), AllowInfNan(False)]
+#: A number > 0.
+Positive = Annotated[float, _Strict(), AllowInfNan(False), Field(gt=0)]
+#: A number >= 0.
+NonNegative = Annotated[float, _Strict(), AllowInfNan(False), Field(ge=0)]
+#: A whole number (a boolean or 2.0 is not one).
+Integer = Annotated[int, _Strict()]
+#: True or false, written as such.
+Flag = Annotated[bool, _Strict()]
+#: A non-empty string, stripped of surrounding white space.
+Text = Annotated[str, _Strict(), StringConstraints(strip_whitespace=True, min_length=1)]
+
+
+def _scalar_text(value: Any) -> Any:
+    """A number or date written unquoted in YAML, as text; other values unchanged."""
+    if isinstance(value, bool) or value is None or isinstance(value, dict | list):
+        return value
+    return str(value)
+
+
+#: A string; an unquoted YAML number or date is taken as its text (``year: 2014``).
+ScalarText = Annotated[str, BeforeValidator(_scalar_text), StringConstraints(min_length=1)]
+
+
+class InputModel(BaseModel):
+    """Base of every input format: frozen, unknown keys refused."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _dotted(loc: Sequence[int | str]) -> str:
+    """``("horns", 1, "arm_length_mm")`` -> ``horns[1].arm_length_mm``."""
+    text = ""
+    for part in loc:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        else:
+            text += f".{part}" if text else str(part)
+    return text
+
+
+def _unwrap(annotation: Any) -> Any:
+    """The type inside ``Annotated[...]`` and ``X | None``."""
+    while True:
+        origin = typing.get_origin(annotation)
+        if origin is Annotated:
+            annotation = typing.get_args(annotation)[0]
+        elif origin in (typing.Union, types.UnionType):
+            members = [a for a in typing.get_args(annotation) if a is not type(None)]
+            if len(members) != 1:
+                return annotation
+            annotation = members[0]
+        else:
+            return annotation
+
+
+def _model_at(model: type[BaseModel], loc: Sequence[int | str]) -> type[BaseModel] | None:
+    """The model class that validates the value at ``loc`` (None when it is not a model)."""
+    current: Any = model
+    for part in loc:
+        current = _unwrap(current)
+        if isinstance(current, type) and issubclass(current, BaseModel):
+            field = _field_by_key(current, part)
+            if field is None:
+                return None
+            current = field.annotation
+            continue
+        origin = typing.get_origin(current)
+        args = typing.get_args(current)
+        if origin in (list, tuple, Sequence) and args:
+            current = args[0]
+        elif origin in (dict, Mapping) and len(args) == 2:
+            current = args[1]
+        else:
+            return None
+    current = _unwrap(current)
+    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+
+
+def _field_by_key(model: type[BaseModel], key: int | str) -> Any:
+    for name, field in model.model_fields.items():
+        if key in (name, field.alias):
+            return field
+    return None
+
+
+def _keys(model: type[BaseModel]) -> list[str]:
+    return sorted(field.alias or name for name, field in model.model_fields.items())
+
+
+def _context(error: Any, key: str) -> Any:
+    return (error.get("ctx") or {}).get(key)
+
+
+def _problem(error: Any) -> str:
+    """Our wording of one pydantic error (pydantic's own for the rare others)."""
+    kind = error["type"]
+    value = error.get("input")
+    got = f", got {_short(value)}"
+    words = {
+        "missing": "missing field",
+        "float_type": f"must be a number{got}",
+        "float_parsing": f"must be a number{got}",
+        "finite_number": f"must be finite{got}",
+        "int_type": f"must be a whole number{got}",
+        "int_parsing": f"must be a whole number{got}",
+        "int_from_float": f"must be a whole number{got}",
+        "bool_type": f"must be true or false{got}",
+        "bool_parsing": f"must be true or false{got}",
+        "string_type": f"must be a string{got}",
+        "string_too_short": f"must be a non-empty string{got}",
+        "model_type": "must be a mapping of fields",
+        "model_attributes_type": "must be a mapping of fields",
+        "dict_type": f"must be a mapping{got}",
+        "list_type": f"must be a list{got}",
+        "tuple_type": f"must be a list{got}",
+        "date_type": f"must be an ISO date (YYYY-MM-DD){got}",
+        "date_from_datetime_parsing": f"must be an ISO date (YYYY-MM-DD){got}",
+        "date_parsing": f"must be an ISO date (YYYY-MM-DD){got}",
+    }
+    if kind in words:
+        return words[kind]
+    bounds = {"greater_than": ("gt", ">"), "greater_than_equal": ("ge", "≥")}
+    bounds |= {"less_than": ("lt", "<"), "less_than_equal": ("le", "≤")}
+    if kind in bounds:
+        key, phrase = bounds[kind]
+        limit = _context(error, key)
+        if isinstance(limit, float) and limit.is_integer():
+            limit = int(limit)
+        return f"must be {phrase} {limit}{got}"
+    if kind == "too_short":
+        least = _context(error, "min_length")
+        return "must not be empty" if least == 1 else f"needs at least {least} entries"
+    if kind == "too_long":
+        return f"at most {_context(error, 'max_length')} entries{got}"
+    if kind == "literal_error":
+        return f"must be one of {_context(error, 'expected')}{got}"
+    if kind == "enum":
+        return f"must be one of {_context(error, 'expected')}{got}"
+    if kind in ("value_error", "assertion_error"):
+        cause = _context(error, "error")
+        return str(cause) if cause is not None else error["msg"]
+    return f"{error['msg'][:1].lower()}{error['msg'][1:]}{got}"
+
+
+def problems_of(exc: ValidationError, model: type[BaseModel]) -> list[tuple[str, str]]:
+    """``(dotted field, problem)`` of every error, unknown keys with a did-you-mean.
+
+    A misspelt key (``widht_mm``) and the required field it was meant to be
+    (``width_mm``, reported missing) become one problem naming both.
+    """
+    errors = exc.errors(include_url=False)
+    missing = {tuple(e["loc"]) for e in errors if e["type"] == "missing"}
+    merged: set[tuple[int | str, ...]] = set()
+    found: list[tuple[str, str]] = []
+    for error in errors:
+        loc = tuple(error["loc"])
+        if error["type"] != "extra_forbidden":
+            continue
+        parent = _model_at(model, loc[:-1])
+        known = _keys(parent) if parent is not None else []
+        guess = difflib.get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
+        if not guess:
+            hint = f" (known: {', '.join(known)})" if known else ""
+            found.append((_dotted(loc), f"unknown field{hint}"))
+        elif (*loc[:-1], guess[0]) in missing:
+            merged.add((*loc[:-1], guess[0]))
+            found.append((_dotted(loc), f"unknown field; did you mean {guess[0]}? (it is missing)"))
+        else:
+            found.append((_dotted(loc), f"unknown field; did you mean {guess[0]}?"))
+    for error in errors:
+        loc = tuple(error["loc"])
+        if error["type"] == "extra_forbidden" or loc in merged:
+            continue
+        found.append((_dotted(loc), _problem(error)))
+    order = {field: index for index, field in enumerate(_dotted(tuple(e["loc"])) for e in errors)}
+    return sorted(found, key=lambda item: order.get(item[0], 0))
+
+
+def raise_problems(
+    problems: Sequence[tuple[str, str]], *, source: str, error: type[HormodularError]
+) -> None:
+    """Raise every problem of a file at once (one field: that field); nothing when empty."""
+    if not problems:
+        return
+    if len(problems) == 1:
+        field, problem = problems[0]
+        raise error(problem, source=source, field=field or None)
+    listed = "; ".join(f"{field}: {problem}" if field else problem for field, problem in problems)
+    raise error(f"{len(problems)} problems: {listed}", source=source)
+
+
+def validate(
+    model: type[M],
+    data: Any,
+    *,
+    source: str,
+    error: type[HormodularError],
+    context: dict[str, Any] | None = None,
+) -> M:
+    """``data`` validated as ``model``.
+
+    Raises:
+        error: every bad field of ``data`` at once (see :func:`problems_of`); a top level
+            that is not a mapping is named as such.
+    """
+    if not isinstance(data, Mapping):
+        what = "an empty file" if data is None else f"a {type(data).__name__}"
+        raise error(f"the file must hold a mapping of fields, got {what}", source=source)
+    try:
+        return model.model_validate(data, context=context)
+    except ValidationError as exc:
+        raise_problems(problems_of(exc, model), source=source, error=error)
+        raise  # unreachable: a ValidationError always has at least one error
