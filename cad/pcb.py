@@ -9,14 +9,16 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from pydantic import Field
+
 from hormodular.cad.errors import PcbSpecError
 from hormodular.cad.specfile import (
-    SPEC_NAME,
-    FieldReader,
+    SpecName,
     builtin_spec_names,
-    read_named_spec,
-    read_spec,
+    load_named_spec,
+    raise_first_conflict,
 )
+from hormodular.inputs import InputModel, NonNegative, Number, Positive, Text, validate
 
 
 @dataclass(frozen=True)
@@ -43,14 +45,35 @@ def builtin_pcbs() -> list[str]:
     return builtin_spec_names("pcbs")
 
 
+class HoleEntry(InputModel):
+    """One mounting hole (mm, about the board centre)."""
+
+    x_mm: Number
+    y_mm: Number
+    diameter_mm: Positive
+
+
+class BoardFile(InputModel):
+    """A board description file (YAML or TOML; docs/cad.md)."""
+
+    name: SpecName
+    description: Text | None = None
+    side_mm: Positive = Field(description="edge of the square board")
+    thickness_mm: Positive
+    corner_radius_mm: NonNegative | None = Field(None, description="default: side_mm / 20")
+    holes: list[HoleEntry] = Field(min_length=1)
+
+
 def load_pcb(name_or_path: str | os.PathLike[str]) -> Pcb:
     """A built-in board by name, or a board file (``.yaml``/``.yml``/``.toml``).
 
     Raises:
         PcbSpecError: unknown name, unreadable file, or a bad field (named).
     """
-    data, source = read_named_spec(name_or_path, kind="pcbs", noun="board", error=PcbSpecError)
-    return pcb_from_mapping(data, source=source)
+    spec, source = load_named_spec(
+        name_or_path, BoardFile, kind="pcbs", noun="board", error=PcbSpecError
+    )
+    return pcb_from_file(spec, source=source)
 
 
 def pcb_from_mapping(data: dict, *, source: str) -> Pcb:
@@ -60,39 +83,43 @@ def pcb_from_mapping(data: dict, *, source: str) -> Pcb:
         PcbSpecError: every missing, unknown (with the closest known name) or mistyped
             field of the file at once; else the first inconsistent one, named.
     """
-    top = FieldReader(data, source=source, error=PcbSpecError)
-    return read_spec(top, lambda: _pcb_from_reader(top))
+    return pcb_from_file(
+        validate(BoardFile, data, source=source, error=PcbSpecError), source=source
+    )
 
 
-def _pcb_from_reader(top: FieldReader) -> Pcb:
-    """The body of :func:`pcb_from_mapping`: read every field through ``top``."""
-    name = top.text("name")
-    if not SPEC_NAME.match(name):
-        top.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
-    description = top.text("description", required=False, default="")
-    side = top.number("side_mm")
-    thickness = top.number("thickness_mm")
-    corner = top.number("corner_radius_mm", allow_zero=True, required=False, default=side / 20)
+def pcb_conflicts(spec: BoardFile) -> list[tuple[str, str]]:
+    """``(dotted field, problem)`` of every inconsistency between the fields of a board file."""
+    side = spec.side_mm
+    corner = spec.corner_radius_mm if spec.corner_radius_mm is not None else side / 20
+    found = []
     if corner > side / 2:
-        top.conflict("corner_radius_mm", f"corner radius {corner} exceeds half the side {side}")
-    holes = []
-    for item in top.items("holes"):
-        x = item.number("x_mm", positive=False)
-        y = item.number("y_mm", positive=False)
-        diameter = item.number("diameter_mm")
+        found.append(("corner_radius_mm", f"corner radius {corner} exceeds half the side {side}"))
+    for index, hole in enumerate(spec.holes):
+        x, y, diameter = hole.x_mm, hole.y_mm, hole.diameter_mm
         if max(abs(x), abs(y)) + diameter / 2 > side / 2:
-            item.conflict(
-                "x_mm" if abs(x) >= abs(y) else "y_mm",
-                f"hole at ({x}, {y}) Ø{diameter} lies outside the {side} mm board",
+            found.append(
+                (
+                    f"holes[{index}].{'x_mm' if abs(x) >= abs(y) else 'y_mm'}",
+                    f"hole at ({x}, {y}) Ø{diameter} lies outside the {side} mm board",
+                )
             )
-        item.reject_unknown()
-        holes.append((x, y, diameter))
-    top.reject_unknown()
+    return found
+
+
+def pcb_from_file(spec: BoardFile, *, source: str) -> Pcb:
+    """The :class:`Pcb` of a validated board file, after the checks between its fields.
+
+    Raises:
+        PcbSpecError: the first inconsistency (:func:`pcb_conflicts`), named.
+    """
+    raise_first_conflict(pcb_conflicts(spec), source=source, error=PcbSpecError)
+    side = spec.side_mm
     return Pcb(
-        name=name,
+        name=spec.name,
         side_mm=side,
-        thickness_mm=thickness,
-        corner_radius_mm=corner,
-        holes=tuple(holes),
-        description=description,
+        thickness_mm=spec.thickness_mm,
+        corner_radius_mm=spec.corner_radius_mm if spec.corner_radius_mm is not None else side / 20,
+        holes=tuple((h.x_mm, h.y_mm, h.diameter_mm) for h in spec.holes),
+        description=spec.description or "",
     )

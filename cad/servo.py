@@ -12,16 +12,19 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field
 
 from hormodular.cad.errors import ServoSpecError
 from hormodular.cad.specfile import (
-    SPEC_NAME,
     SPEC_SUFFIXES,
-    FieldReader,
+    SpecName,
     builtin_spec_names,
-    read_named_spec,
-    read_spec,
+    load_named_spec,
+    raise_first_conflict,
 )
+from hormodular.inputs import InputModel, Integer, NonNegative, Positive, Text, validate
 
 
 @dataclass(frozen=True)
@@ -130,14 +133,80 @@ def builtin_servos() -> list[str]:
     return builtin_spec_names("servos")
 
 
+class BodyFields(InputModel):
+    """``body``: the servo body box (mm)."""
+
+    width_mm: Positive
+    length_mm: Positive
+    height_mm: Positive
+
+
+class TabFields(InputModel):
+    """``tabs``: the two mounting tabs (mm)."""
+
+    height_mm: Positive = Field(description="bottom face to the underside of the tabs")
+    length_mm: Positive = Field(description="tab size across the body")
+    width_mm: Positive = Field(description="how far each tab reaches beyond its body end")
+    thickness_mm: Positive
+
+
+class HoleFields(InputModel):
+    """``holes``: the tab holes (mm)."""
+
+    count: Literal[2, 4] = Field(description="2 (one per tab) or 4 (two per tab at ±x)")
+    radius_mm: Positive
+    x_mm: NonNegative
+    y_mm: Positive = Field(description="beyond the body end")
+
+
+class ShaftFields(InputModel):
+    """``shaft``: the output shaft (mm)."""
+
+    height_mm: Positive
+    radius_mm: Positive
+    y_mm: Positive = Field(description="from the body end farther from the shaft")
+
+
+class HornFields(InputModel):
+    """One entry of ``horns`` (mm); ``arms: 0`` is a round disc horn."""
+
+    name: SpecName
+    arms: Annotated[Integer, Field(ge=0, le=12)]
+    top_height_mm: Positive
+    top_radius_mm: Positive
+    hub_height_mm: Positive
+    hub_radius_mm: Positive
+    arm_length_mm: NonNegative | None = Field(None, description="required when arms > 0")
+    arm_tip_radius_mm: NonNegative | None = Field(None, description="required when arms > 0")
+
+
+class ServoFile(InputModel):
+    """A servo description file (YAML or TOML; docs/cad.md)."""
+
+    name: SpecName
+    description: Text | None = None
+    default_pcb: Text | None = Field(None, description="built-in board name or board file")
+    body: BodyFields
+    tabs: TabFields
+    holes: HoleFields
+    shaft: ShaftFields
+    horn_distance_mm: Positive
+    mass_g: Positive
+    stall_torque_nm: Positive
+    no_load_speed_rad_s: Positive
+    horns: list[HornFields] = Field(min_length=1, description="horn variants, default first")
+
+
 def load_servo(name_or_path: str | os.PathLike[str]) -> Servo:
     """A built-in servo by name, or a servo file (``.yaml``/``.yml``/``.toml``).
 
     Raises:
         ServoSpecError: unknown name, unreadable file, or a bad field (named).
     """
-    data, source = read_named_spec(name_or_path, kind="servos", noun="servo", error=ServoSpecError)
-    return servo_from_mapping(data, source=source)
+    spec, source = load_named_spec(
+        name_or_path, ServoFile, kind="servos", noun="servo", error=ServoSpecError
+    )
+    return servo_from_file(spec, source=source)
 
 
 def servo_from_mapping(data: dict, *, source: str) -> Servo:
@@ -147,161 +216,176 @@ def servo_from_mapping(data: dict, *, source: str) -> Servo:
         ServoSpecError: every missing, unknown (with the closest known name) or mistyped
             field of the file at once; else the first inconsistent one, named.
     """
-    top = FieldReader(data, source=source, error=ServoSpecError)
-    return read_spec(top, lambda: _servo_from_reader(top))
-
-
-def _servo_from_reader(top: FieldReader) -> Servo:
-    """The body of :func:`servo_from_mapping`: read every field through ``top``."""
-    name = top.text("name")
-    if not SPEC_NAME.match(name):
-        top.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
-    description = top.text("description", required=False, default="")
-    default_pcb = top.text("default_pcb", required=False, default="skymega")
-    board = Path(default_pcb)
-    if board.suffix.lower() in SPEC_SUFFIXES and not board.is_absolute():
-        if not top.source.startswith("builtin:"):  # a board file beside the servo file
-            default_pcb = str(Path(top.source).parent / board)
-
-    body = top.section("body")
-    width = body.number("width_mm")
-    length = body.number("length_mm")
-    height = body.number("height_mm")
-    body.reject_unknown()
-
-    tabs = top.section("tabs")
-    tab_height = tabs.number("height_mm")
-    tab_length = tabs.number("length_mm")
-    tab_width = tabs.number("width_mm")
-    tab_thickness = tabs.number("thickness_mm")
-    if tab_height + tab_thickness > height:
-        tabs.conflict(
-            "height_mm",
-            f"tabs ({tab_height} + {tab_thickness} thick) stand above the body top ({height})",
-        )
-    if tab_length < width / 2:
-        tabs.conflict(
-            "length_mm",
-            f"tabs ({tab_length}) shorter than half the body width ({width}) cannot hold the servo",
-        )
-    if tab_length > width + 2 * tab_width:
-        tabs.conflict("length_mm", f"tabs ({tab_length}) much wider than the body ({width})")
-    tabs.reject_unknown()
-
-    holes = top.section("holes")
-    count = holes.integer("count")
-    if count not in (2, 4):
-        holes.invalid("count", f"must be 2 (one per tab) or 4 (two per tab), got {count}")
-    radius = holes.number("radius_mm")
-    hole_x = holes.number("x_mm", allow_zero=True)
-    hole_y = holes.number("y_mm")
-    if hole_y - radius < 0:
-        holes.conflict("y_mm", f"hole (y {hole_y}, radius {radius}) reaches into the body")
-    if hole_y + radius > tab_width:
-        holes.conflict(
-            "y_mm",
-            f"hole (y {hole_y}, radius {radius}) lies outside its tab (tab width {tab_width})",
-        )
-    if count == 4 and hole_x == 0:
-        holes.conflict("x_mm", "4 holes need x_mm > 0 (two holes per tab at ±x)")
-    if hole_x + radius > tab_length / 2:
-        holes.conflict(
-            "x_mm",
-            f"hole (x {hole_x}, radius {radius}) lies outside its tab (tab length {tab_length})",
-        )
-    holes.reject_unknown()
-
-    shaft = top.section("shaft")
-    shaft_height = shaft.number("height_mm")
-    shaft_radius = shaft.number("radius_mm")
-    shaft_y = shaft.number("y_mm")
-    if shaft_radius >= width / 2:
-        shaft.conflict(
-            "radius_mm", f"shaft radius {shaft_radius} does not fit the body width {width}"
-        )
-    if not shaft_radius <= shaft_y <= length - shaft_radius:
-        shaft.conflict("y_mm", f"shaft centre {shaft_y} lies outside the body length {length}")
-    if shaft_y < length / 2:
-        shaft.conflict(
-            "y_mm",
-            "measure y_mm from the body end farther from the shaft "
-            f"(got {shaft_y} < half the length {length / 2})",
-        )
-    shaft.reject_unknown()
-
-    horn_distance = top.number("horn_distance_mm")
-    mass = top.number("mass_g")
-    torque = top.number("stall_torque_nm")
-    speed = top.number("no_load_speed_rad_s")
-
-    horns = tuple(_read_horn(item, horn_distance) for item in top.items("horns"))
-    names = [h.name for h in horns]
-    for index, horn_name in enumerate(names):
-        if horn_name in names[:index]:
-            top.conflict(f"horns[{index}].name", f"duplicate horn name {horn_name!r}")
-    top.reject_unknown()
-    return Servo(
-        name=name,
-        body_width_mm=width,
-        body_length_mm=length,
-        body_height_mm=height,
-        tab_height_mm=tab_height,
-        tab_length_mm=tab_length,
-        tab_width_mm=tab_width,
-        tab_thickness_mm=tab_thickness,
-        hole_count=count,
-        hole_radius_mm=radius,
-        hole_x_mm=hole_x,
-        hole_y_mm=hole_y,
-        shaft_height_mm=shaft_height,
-        shaft_radius_mm=shaft_radius,
-        shaft_y_mm=shaft_y,
-        horn_distance_mm=horn_distance,
-        mass_g=mass,
-        stall_torque_nm=torque,
-        no_load_speed_rad_s=speed,
-        horns=horns,
-        default_pcb=default_pcb,
-        description=description,
+    return servo_from_file(
+        validate(ServoFile, data, source=source, error=ServoSpecError), source=source
     )
 
 
-def _read_horn(item: FieldReader, horn_distance_mm: float) -> Horn:
-    """One entry of ``horns``, checked against the servo's horn distance."""
-    name = item.text("name")
-    if not SPEC_NAME.match(name):
-        item.invalid("name", "use lower-case letters, digits, '.', '_' or '-'")
-    arms = item.integer("arms")
-    if arms < 0 or arms > 12:
-        item.invalid("arms", f"must be 0 (round horn) to 12, got {arms}")
-    top_height = item.number("top_height_mm")
-    top_radius = item.number("top_radius_mm")
-    hub_height = item.number("hub_height_mm")
-    hub_radius = item.number("hub_radius_mm")
-    if hub_height > horn_distance_mm:
-        item.conflict(
-            "hub_height_mm",
-            f"hub ({hub_height}) taller than horn_distance_mm "
-            f"({horn_distance_mm}) would sink into the servo",
+def _horn_conflicts(index: int, horn: HornFields, horn_distance_mm: float) -> list[tuple[str, str]]:
+    """Problems between the fields of ``horns[index]``, checked against the horn distance."""
+    where = f"horns[{index}]"
+    found = []
+    if horn.arms > 0:
+        for key in ("arm_length_mm", "arm_tip_radius_mm"):
+            value = getattr(horn, key)
+            if value is None:
+                found.append((f"{where}.{key}", "missing field (a horn with arms needs it)"))
+            elif value == 0:
+                found.append((f"{where}.{key}", f"must be positive, got {value!r}"))
+    if found:
+        return found
+    if horn.hub_height_mm > horn_distance_mm:
+        found.append(
+            (
+                f"{where}.hub_height_mm",
+                f"hub ({horn.hub_height_mm}) taller than horn_distance_mm "
+                f"({horn_distance_mm}) would sink into the servo",
+            )
         )
-    if top_radius < hub_radius:
-        item.conflict("top_radius_mm", f"top ({top_radius}) narrower than the hub ({hub_radius})")
-    arm_length = item.number("arm_length_mm", allow_zero=arms == 0, required=arms > 0, default=0.0)
-    arm_tip = item.number("arm_tip_radius_mm", allow_zero=arms == 0, required=arms > 0, default=0.0)
-    if arms > 0 and arm_length <= hub_radius:
-        item.conflict(
-            "arm_length_mm", f"arms ({arm_length}) must reach beyond the hub ({hub_radius})"
+    if horn.top_radius_mm < horn.hub_radius_mm:
+        found.append(
+            (
+                f"{where}.top_radius_mm",
+                f"top ({horn.top_radius_mm}) narrower than the hub ({horn.hub_radius_mm})",
+            )
         )
-    if arms > 0 and arm_tip > hub_radius * 2:
-        item.conflict("arm_tip_radius_mm", f"arm tip ({arm_tip}) wider than the hub")
-    item.reject_unknown()
-    return Horn(
-        name=name,
-        arms=arms,
-        top_height_mm=top_height,
-        top_radius_mm=top_radius,
-        hub_height_mm=hub_height,
-        hub_radius_mm=hub_radius,
-        arm_length_mm=arm_length,
-        arm_tip_radius_mm=arm_tip,
+    arm_length, arm_tip = horn.arm_length_mm or 0.0, horn.arm_tip_radius_mm or 0.0
+    if horn.arms > 0 and arm_length <= horn.hub_radius_mm:
+        found.append(
+            (
+                f"{where}.arm_length_mm",
+                f"arms ({arm_length}) must reach beyond the hub ({horn.hub_radius_mm})",
+            )
+        )
+    if horn.arms > 0 and arm_tip > horn.hub_radius_mm * 2:
+        found.append((f"{where}.arm_tip_radius_mm", f"arm tip ({arm_tip}) wider than the hub"))
+    return found
+
+
+def servo_conflicts(spec: ServoFile) -> list[tuple[str, str]]:
+    """``(dotted field, problem)`` of every inconsistency between the fields of a servo file.
+
+    A horn with arms but no arm length comes first: it is a missing field.
+    """
+    body, tabs, holes, shaft = spec.body, spec.tabs, spec.holes, spec.shaft
+    width, length, height = body.width_mm, body.length_mm, body.height_mm
+    horns = [
+        c for i, h in enumerate(spec.horns) for c in _horn_conflicts(i, h, spec.horn_distance_mm)
+    ]
+    missing = [c for c in horns if c[1].startswith(("missing", "must be"))]
+    if missing:
+        return missing
+    found = []
+    if tabs.height_mm + tabs.thickness_mm > height:
+        found.append(
+            (
+                "tabs.height_mm",
+                f"tabs ({tabs.height_mm} + {tabs.thickness_mm} thick) stand above the body top "
+                f"({height})",
+            )
+        )
+    if tabs.length_mm < width / 2:
+        found.append(
+            (
+                "tabs.length_mm",
+                f"tabs ({tabs.length_mm}) shorter than half the body width ({width}) cannot hold "
+                "the servo",
+            )
+        )
+    if tabs.length_mm > width + 2 * tabs.width_mm:
+        found.append(
+            ("tabs.length_mm", f"tabs ({tabs.length_mm}) much wider than the body ({width})")
+        )
+    hole = f"hole (y {holes.y_mm}, radius {holes.radius_mm})"
+    if holes.y_mm - holes.radius_mm < 0:
+        found.append(("holes.y_mm", f"{hole} reaches into the body"))
+    if holes.y_mm + holes.radius_mm > tabs.width_mm:
+        found.append(("holes.y_mm", f"{hole} lies outside its tab (tab width {tabs.width_mm})"))
+    if holes.count == 4 and holes.x_mm == 0:
+        found.append(("holes.x_mm", "4 holes need x_mm > 0 (two holes per tab at ±x)"))
+    if holes.x_mm + holes.radius_mm > tabs.length_mm / 2:
+        found.append(
+            (
+                "holes.x_mm",
+                f"hole (x {holes.x_mm}, radius {holes.radius_mm}) lies outside its tab "
+                f"(tab length {tabs.length_mm})",
+            )
+        )
+    if shaft.radius_mm >= width / 2:
+        found.append(
+            (
+                "shaft.radius_mm",
+                f"shaft radius {shaft.radius_mm} does not fit the body width {width}",
+            )
+        )
+    if not shaft.radius_mm <= shaft.y_mm <= length - shaft.radius_mm:
+        found.append(
+            ("shaft.y_mm", f"shaft centre {shaft.y_mm} lies outside the body length {length}")
+        )
+    if shaft.y_mm < length / 2:
+        found.append(
+            (
+                "shaft.y_mm",
+                "measure y_mm from the body end farther from the shaft "
+                f"(got {shaft.y_mm} < half the length {length / 2})",
+            )
+        )
+    found += horns
+    names = [h.name for h in spec.horns]
+    found += [
+        (f"horns[{i}].name", f"duplicate horn name {name!r}")
+        for i, name in enumerate(names)
+        if name in names[:i]
+    ]
+    return found
+
+
+def servo_from_file(spec: ServoFile, *, source: str) -> Servo:
+    """The :class:`Servo` of a validated servo file, after the checks between its fields.
+
+    Raises:
+        ServoSpecError: the first inconsistency (:func:`servo_conflicts`), named.
+    """
+    raise_first_conflict(servo_conflicts(spec), source=source, error=ServoSpecError)
+    default_pcb = spec.default_pcb or "skymega"
+    board = Path(default_pcb)
+    if board.suffix.lower() in SPEC_SUFFIXES and not board.is_absolute():
+        if not source.startswith("builtin:"):  # a board file beside the servo file
+            default_pcb = str(Path(source).parent / board)
+    body, tabs, holes, shaft = spec.body, spec.tabs, spec.holes, spec.shaft
+    return Servo(
+        name=spec.name,
+        body_width_mm=body.width_mm,
+        body_length_mm=body.length_mm,
+        body_height_mm=body.height_mm,
+        tab_height_mm=tabs.height_mm,
+        tab_length_mm=tabs.length_mm,
+        tab_width_mm=tabs.width_mm,
+        tab_thickness_mm=tabs.thickness_mm,
+        hole_count=holes.count,
+        hole_radius_mm=holes.radius_mm,
+        hole_x_mm=holes.x_mm,
+        hole_y_mm=holes.y_mm,
+        shaft_height_mm=shaft.height_mm,
+        shaft_radius_mm=shaft.radius_mm,
+        shaft_y_mm=shaft.y_mm,
+        horn_distance_mm=spec.horn_distance_mm,
+        mass_g=spec.mass_g,
+        stall_torque_nm=spec.stall_torque_nm,
+        no_load_speed_rad_s=spec.no_load_speed_rad_s,
+        horns=tuple(
+            Horn(
+                name=h.name,
+                arms=h.arms,
+                top_height_mm=h.top_height_mm,
+                top_radius_mm=h.top_radius_mm,
+                hub_height_mm=h.hub_height_mm,
+                hub_radius_mm=h.hub_radius_mm,
+                arm_length_mm=h.arm_length_mm or 0.0,
+                arm_tip_radius_mm=h.arm_tip_radius_mm or 0.0,
+            )
+            for h in spec.horns
+        ),
+        default_pcb=default_pcb,
+        description=spec.description or "",
     )
