@@ -1,8 +1,9 @@
 """The parts catalog: purchasable items with dated EUR prices, price breaks and kits.
 
-The catalog is a YAML file (``bom/data/catalog.yaml`` by default). Every money value
-in it is a quoted decimal string; :func:`load_catalog` checks each item and raises a
-:class:`~hormodular.bom.errors.BomError` naming the item and field that is wrong.
+The catalog is a YAML file (``bom/data/catalog.yaml`` by default), read through
+:mod:`hormodular.inputs` as a :class:`CatalogFile`. Every money value in it is a quoted
+decimal string; :func:`load_catalog` checks each item and raises a
+:class:`~hormodular.bom.errors.BomError` naming every item and field that is wrong.
 """
 
 from __future__ import annotations
@@ -14,12 +15,26 @@ from dataclasses import dataclass
 from decimal import Decimal
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
+from pydantic import BeforeValidator, Field, ValidationInfo
 
 from hormodular.bom.errors import BomError
 from hormodular.bom.money import parse_decimal
+from hormodular.inputs import (
+    Flag,
+    InputModel,
+    Integer,
+    ScalarText,
+    Text,
+    load_data,
+    parse_yaml,
+    raise_problems,
+    read_bytes,
+    read_text,
+    validate,
+)
 
 CATALOG_CURRENCY = "EUR"
 
@@ -172,6 +187,101 @@ def default_catalog_path() -> Path:
     return Path(str(resources.files("hormodular.bom") / "data" / "catalog.yaml"))
 
 
+def _decimal(value: object, info: ValidationInfo) -> Decimal:
+    return parse_decimal(value, what=info.field_name or "value")
+
+
+def _currency(value: object) -> str:
+    if value != CATALOG_CURRENCY:
+        raise ValueError(
+            f"currency must be {CATALOG_CURRENCY} (no exchange rates are kept), got {value!r}"
+        )
+    return CATALOG_CURRENCY
+
+
+def _iso_date(value: object) -> dt.date:
+    if isinstance(value, dt.date):
+        return value
+    try:
+        return dt.date.fromisoformat(str(value))
+    except ValueError:
+        raise ValueError(f"price_date must be an ISO date (YYYY-MM-DD), got {value!r}") from None
+
+
+#: A price or other exact amount: a quoted decimal string or an integer, never a float.
+Money = Annotated[Decimal, BeforeValidator(_decimal), Field(ge=0)]
+#: A quantity of a kit part (> 0), written as Money is.
+Quantity = Annotated[Decimal, BeforeValidator(_decimal), Field(gt=0)]
+Currency = Annotated[str, BeforeValidator(_currency)]
+IsoDate = Annotated[dt.date, BeforeValidator(_iso_date)]
+Count = Annotated[Integer, Field(ge=1)]
+
+
+class PriceBreakEntry(InputModel):
+    """One quantity price break of an item."""
+
+    min_quantity: Count
+    unit_price: Money
+    estimate: Flag = False
+    source: ScalarText | None = None
+
+
+class ItemEntry(InputModel):
+    """One purchasable item of ``items``."""
+
+    name: Text
+    currency: Currency
+    price_date: IsoDate
+    source: Text
+    prices: list[PriceBreakEntry] | None = None
+    estimate: Flag = False
+    thesis_price: Money | None = None
+    thesis_code: ScalarText | None = None
+    supplier: ScalarText | None = None
+    manufacturer: ScalarText | None = None
+    mpn: ScalarText | None = None
+    servo: ScalarText | None = None
+    pins_per_unit: Count | None = None
+
+
+class FilamentEntry(InputModel):
+    """``filament``: the printing material."""
+
+    id: Text
+    name: Text
+    material: Text
+    density_g_cm3: Money
+    price_per_kg: Money
+    currency: Currency
+    price_date: IsoDate
+    estimate: Flag = False
+    source: Text
+
+
+class KitPartEntry(InputModel):
+    """``quantity`` units of catalog item ``item``."""
+
+    item: ScalarText
+    quantity: Quantity
+
+
+class KitEntry(InputModel):
+    """A named parts list counted once ``per`` board, module, link, robot..."""
+
+    per: ScalarText = "unit"
+    parts: list[KitPartEntry]
+    note: ScalarText | None = None
+
+
+class CatalogFile(InputModel):
+    """A parts catalog file (``bom/data/catalog.yaml``; docs/bom.md)."""
+
+    currency: Currency
+    filament: FilamentEntry
+    items: dict[str, ItemEntry] = Field(min_length=1)
+    kits: dict[str, KitEntry] | None = None
+
+
 def load_catalog(path: str | os.PathLike[str] | None = None) -> Catalog:
     """Read and check a catalog file (the bundled one when ``path`` is None).
 
@@ -180,215 +290,86 @@ def load_catalog(path: str | os.PathLike[str] | None = None) -> Catalog:
             currency, a date... (the message names the item and field).
     """
     file = Path(path) if path is not None else default_catalog_path()
-    source = str(file)
-    try:
-        # libyaml's loader when present: the pure-Python one takes ~0.3 s for this file.
-        loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-        data = yaml.load(file.read_text(encoding="utf-8"), Loader=loader)
-    except OSError as error:
-        raise BomError(f"cannot read the catalog: {error.strerror}", source=source) from None
-    except yaml.YAMLError as error:
-        raise BomError(f"not valid YAML: {error}", source=source) from None
-    return parse_catalog(data, source=source)
+    data = read_bytes(file, error=BomError, what="catalog")
+    parsed = load_data(data, suffix=".yaml", source=str(file), error=BomError)
+    return parse_catalog(parsed, source=str(file))
+
+
+def _catalog_conflicts(spec: CatalogFile) -> list[tuple[str, str]]:
+    """Problems a schema cannot state: missing or unordered breaks, unknown kit items."""
+    found = []
+    for item_id, item in spec.items.items():
+        where = f"items.{item_id}.prices"
+        if not item.prices:
+            found.append((where, f"item {item_id!r} has no price"))
+            continue
+        minimums = [b.min_quantity for b in item.prices]
+        if minimums[0] != 1 or minimums != sorted(set(minimums)):
+            found.append((where, "price breaks must start at min_quantity 1 and strictly increase"))
+    for name, kit in (spec.kits or {}).items():
+        for index, part in enumerate(kit.parts):
+            if part.item not in spec.items:
+                found.append(
+                    (
+                        f"kits.{name}.parts[{index}]",
+                        f"kit part {part.item!r} is not a catalog item (no price for it)",
+                    )
+                )
+    return found
 
 
 def parse_catalog(data: Any, *, source: str) -> Catalog:
-    """Build a :class:`Catalog` from the parsed YAML mapping ``data``."""
-    if not isinstance(data, Mapping):
-        raise BomError("a catalog is a mapping with items, filament and kits", source=source)
-    currency = data.get("currency")
-    if currency != CATALOG_CURRENCY:
-        raise BomError(
-            f"catalog currency must be {CATALOG_CURRENCY}, got {currency!r}",
-            source=source,
-            field="currency",
-        )
-    raw_items = data.get("items")
-    if not isinstance(raw_items, Mapping) or not raw_items:
-        raise BomError("the catalog has no items", source=source, field="items")
+    """Build a :class:`Catalog` from the parsed YAML mapping ``data``.
+
+    Raises:
+        BomError: every bad field at once; else the first problem between fields.
+    """
+    spec = validate(CatalogFile, data, source=source, error=BomError)
+    raise_problems(_catalog_conflicts(spec)[:1], source=source, error=BomError)
     items = {
-        str(item_id): _parse_item(str(item_id), raw, source=source)
-        for item_id, raw in raw_items.items()
+        item_id: CatalogItem(
+            id=item_id,
+            name=item.name,
+            currency=item.currency,
+            price_date=item.price_date,
+            source=item.source,
+            prices=tuple(
+                PriceBreak(b.min_quantity, b.unit_price, b.estimate, b.source)
+                for b in item.prices or ()
+            ),
+            estimate=item.estimate,
+            thesis_price=item.thesis_price,
+            thesis_code=item.thesis_code,
+            supplier=item.supplier,
+            manufacturer=item.manufacturer,
+            mpn=item.mpn,
+            servo=item.servo,
+            pins_per_unit=item.pins_per_unit,
+        )
+        for item_id, item in spec.items.items()
     }
-    filament = _parse_filament(data.get("filament"), source=source)
-    raw_kits = data.get("kits") or {}
-    if not isinstance(raw_kits, Mapping):
-        raise BomError("kits must be a mapping", source=source, field="kits")
+    f = spec.filament
+    filament = Filament(
+        id=f.id,
+        name=f.name,
+        material=f.material,
+        density_g_cm3=f.density_g_cm3,
+        price_per_kg=f.price_per_kg,
+        currency=f.currency,
+        price_date=f.price_date,
+        estimate=f.estimate,
+        source=f.source,
+    )
     kits = {
-        str(name): _parse_kit(str(name), raw, items, source=source)
-        for name, raw in raw_kits.items()
+        name: Kit(
+            name=name,
+            per=kit.per,
+            parts=tuple(KitPart(p.item, p.quantity) for p in kit.parts),
+            note=" ".join((kit.note or "").split()),
+        )
+        for name, kit in (spec.kits or {}).items()
     }
-    return Catalog(currency=currency, items=items, filament=filament, kits=kits, source=source)
-
-
-def _parse_item(item_id: str, raw: Any, *, source: str) -> CatalogItem:
-    where = f"items.{item_id}"
-    if not isinstance(raw, Mapping):
-        raise BomError("an item is a mapping", source=source, field=where)
-    name = _required_text(raw, "name", where, source)
-    currency = _currency(raw, where, source)
-    price_date = _date(raw, where, source)
-    raw_prices = raw.get("prices")
-    if not raw_prices:
-        raise BomError(f"item {item_id!r} has no price", source=source, field=f"{where}.prices")
-    if not isinstance(raw_prices, list):
-        raise BomError("prices must be a list of breaks", source=source, field=f"{where}.prices")
-    breaks = tuple(
-        _parse_break(entry, f"{where}.prices[{i}]", source) for i, entry in enumerate(raw_prices)
-    )
-    minimums = [b.min_quantity for b in breaks]
-    if minimums[0] != 1 or minimums != sorted(set(minimums)):
-        raise BomError(
-            "price breaks must start at min_quantity 1 and strictly increase",
-            source=source,
-            field=f"{where}.prices",
-        )
-    thesis_price = None
-    if raw.get("thesis_price") is not None:
-        thesis_price = _money(raw["thesis_price"], f"{where}.thesis_price", source)
-    return CatalogItem(
-        id=item_id,
-        name=name,
-        currency=currency,
-        price_date=price_date,
-        source=_required_text(raw, "source", where, source),
-        prices=breaks,
-        estimate=bool(raw.get("estimate", False)),
-        thesis_price=thesis_price,
-        thesis_code=_optional_text(raw, "thesis_code"),
-        supplier=_optional_text(raw, "supplier"),
-        manufacturer=_optional_text(raw, "manufacturer"),
-        mpn=_optional_text(raw, "mpn"),
-        servo=_optional_text(raw, "servo"),
-        pins_per_unit=_optional_count(raw, "pins_per_unit", where, source),
-    )
-
-
-def _parse_break(raw: Any, where: str, source: str) -> PriceBreak:
-    if not isinstance(raw, Mapping):
-        raise BomError("a price break is {min_quantity, unit_price}", source=source, field=where)
-    minimum = raw.get("min_quantity")
-    if isinstance(minimum, bool) or not isinstance(minimum, int) or minimum < 1:
-        raise BomError(
-            "min_quantity must be a whole number >= 1", source=source, field=f"{where}.min_quantity"
-        )
-    if raw.get("unit_price") is None:
-        raise BomError("missing price", source=source, field=f"{where}.unit_price")
-    return PriceBreak(
-        min_quantity=minimum,
-        unit_price=_money(raw["unit_price"], f"{where}.unit_price", source),
-        estimate=bool(raw.get("estimate", False)),
-        source=_optional_text(raw, "source"),
-    )
-
-
-def _parse_filament(raw: Any, *, source: str) -> Filament:
-    where = "filament"
-    if not isinstance(raw, Mapping):
-        raise BomError("the catalog needs a filament entry", source=source, field=where)
-    density = _money(raw.get("density_g_cm3"), f"{where}.density_g_cm3", source)
-    if raw.get("price_per_kg") is None:
-        raise BomError("missing price", source=source, field=f"{where}.price_per_kg")
-    return Filament(
-        id=_required_text(raw, "id", where, source),
-        name=_required_text(raw, "name", where, source),
-        material=_required_text(raw, "material", where, source),
-        density_g_cm3=density,
-        price_per_kg=_money(raw["price_per_kg"], f"{where}.price_per_kg", source),
-        currency=_currency(raw, where, source),
-        price_date=_date(raw, where, source),
-        estimate=bool(raw.get("estimate", False)),
-        source=_required_text(raw, "source", where, source),
-    )
-
-
-def _parse_kit(name: str, raw: Any, items: Mapping[str, CatalogItem], *, source: str) -> Kit:
-    where = f"kits.{name}"
-    if not isinstance(raw, Mapping) or not isinstance(raw.get("parts"), list):
-        raise BomError("a kit is {per, parts: [...]}", source=source, field=where)
-    parts = []
-    for i, entry in enumerate(raw["parts"]):
-        field = f"{where}.parts[{i}]"
-        if not isinstance(entry, Mapping) or "item" not in entry:
-            raise BomError("a kit part is {item, quantity}", source=source, field=field)
-        item_id = str(entry["item"])
-        if item_id not in items:
-            raise BomError(
-                f"kit part {item_id!r} is not a catalog item (no price for it)",
-                source=source,
-                field=field,
-            )
-        try:
-            quantity = parse_decimal(entry.get("quantity"), what="quantity")
-        except ValueError as error:
-            raise BomError(str(error), source=source, field=f"{field}.quantity") from None
-        if quantity <= 0:
-            raise BomError("quantity must be positive", source=source, field=f"{field}.quantity")
-        parts.append(KitPart(item=item_id, quantity=quantity))
-    return Kit(
-        name=name,
-        per=str(raw.get("per", "unit")),
-        parts=tuple(parts),
-        note=" ".join(str(raw.get("note", "")).split()),
-    )
-
-
-def _money(value: Any, field: str, source: str) -> Decimal:
-    if value is None:
-        raise BomError("missing value", source=source, field=field)
-    try:
-        amount = parse_decimal(value, what=field.rsplit(".", 1)[-1])
-    except ValueError as error:
-        raise BomError(str(error), source=source, field=field) from None
-    if amount < 0:
-        raise BomError("must not be negative", source=source, field=field)
-    return amount
-
-
-def _currency(raw: Mapping[str, Any], where: str, source: str) -> str:
-    currency = raw.get("currency")
-    if currency != CATALOG_CURRENCY:
-        raise BomError(
-            f"currency must be {CATALOG_CURRENCY} (no exchange rates are kept), got {currency!r}",
-            source=source,
-            field=f"{where}.currency",
-        )
-    return currency
-
-
-def _date(raw: Mapping[str, Any], where: str, source: str) -> dt.date:
-    value = raw.get("price_date")
-    if isinstance(value, dt.date):
-        return value
-    try:
-        return dt.date.fromisoformat(str(value))
-    except ValueError:
-        raise BomError(
-            f"price_date must be an ISO date (YYYY-MM-DD), got {value!r}",
-            source=source,
-            field=f"{where}.price_date",
-        ) from None
-
-
-def _required_text(raw: Mapping[str, Any], key: str, where: str, source: str) -> str:
-    value = raw.get(key)
-    if not isinstance(value, str) or not value.strip():
-        raise BomError("missing text", source=source, field=f"{where}.{key}")
-    return value
-
-
-def _optional_count(raw: Mapping[str, Any], key: str, where: str, source: str) -> int | None:
-    value = raw.get(key)
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise BomError("must be a whole number >= 1", source=source, field=f"{where}.{key}")
-    return value
-
-
-def _optional_text(raw: Mapping[str, Any], key: str) -> str | None:
-    value = raw.get(key)
-    return None if value is None else str(value)
+    return Catalog(currency=spec.currency, items=items, filament=filament, kits=kits, source=source)
 
 
 def catalog_with_servo(
@@ -413,7 +394,9 @@ def catalog_with_servo(
     catalog = load_catalog(file)
     if any(item.servo == servo for item in catalog.items.values()):
         raise BomError(f"the catalog already prices servo {servo!r}", source=str(file))
-    data = yaml.safe_load(file.read_text(encoding="utf-8"))
+    data = parse_yaml(
+        read_text(file, error=BomError, what="catalog"), source=str(file), error=BomError
+    )
     data["items"][f"servo-{servo}"] = {
         "name": f"Servo {description or servo}",
         "servo": servo,
@@ -427,5 +410,6 @@ def catalog_with_servo(
         "(written by 'hormodular bom catalog --add-servo')\n"
         + yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
     )
-    parse_catalog(yaml.safe_load(text), source=f"{file} + servo {servo}")
+    checked = f"{file} + servo {servo}"
+    parse_catalog(parse_yaml(text, source=checked, error=BomError), source=checked)
     return text
