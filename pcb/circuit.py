@@ -1,18 +1,33 @@
 """The board's circuit: parts, their placement and the net of every pin.
 
 Read from ``pcb/data/skymega_smd.yaml``, the one description the schematic, the layout and
-the bill of materials are generated from.
+the bill of materials are generated from, through :mod:`hormodular.inputs` as a
+:class:`CircuitFile`.
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import cache
+from functools import lru_cache
 from pathlib import Path
+from typing import Annotated, Literal
 
-import yaml
+from pydantic import AfterValidator, Field
 
+from hormodular.inputs import (
+    FreeText,
+    InputModel,
+    Integer,
+    NonNegative,
+    Number,
+    Positive,
+    ScalarText,
+    Text,
+    load_data,
+    read_bytes,
+    validate,
+)
 from hormodular.pcb import ipc2221
 from hormodular.pcb.errors import PcbError
 
@@ -25,8 +40,6 @@ NO_CONNECT = "NC"
 DEFAULT_TRACK_WIDTH_MM = 0.25
 #: Copper layer names a pour may use.
 POUR_LAYERS = ("F.Cu", "B.Cu")
-
-_REQUIRED = ("symbol", "footprint", "value", "mpn", "manufacturer", "thesis_line", "at", "pins")
 
 
 @dataclass(frozen=True)
@@ -194,65 +207,143 @@ def natural_key(reference: str) -> tuple[str, int]:
     return (match.group(1), int(match.group(2)))
 
 
+def _library_name(value: str) -> str:
+    if ":" not in value.strip(":"):
+        raise ValueError(f"must be Library:Name, got {value!r}")
+    return value
+
+
+def _label_side(value: str) -> str:
+    if any(side not in LABEL_SIDES for side in value.split("+")):
+        raise ValueError(f"labels.side must be one of {LABEL_SIDES} (or two joined by +)")
+    return value
+
+
+LibraryName = Annotated[Text, AfterValidator(_library_name)]
+#: A current in A: positive and below what any board track carries.
+Current = Annotated[Positive, Field(le=1000)]
+Point = tuple[Number, Number, Number]
+
+
+class LabelsEntry(InputModel):
+    """Silkscreen pin names of a part and the side they sit on."""
+
+    side: Annotated[Text, AfterValidator(_label_side)] = "below"
+    names: list[ScalarText] | None = None
+
+
+class PartEntry(InputModel):
+    """One component under ``parts`` (keyed by reference)."""
+
+    symbol: LibraryName
+    footprint: LibraryName
+    value: ScalarText
+    mpn: ScalarText
+    manufacturer: ScalarText
+    thesis_line: FreeText
+    description: FreeText = ""
+    at: Point = Field(description="[x_mm, y_mm, rotation_deg] in board coordinates")
+    pins: dict[ScalarText, ScalarText] = Field(min_length=1)
+    labels: LabelsEntry | None = None
+
+
+class SupplyEntry(InputModel):
+    """One servo supply input."""
+
+    connector: Text
+    servos: Annotated[Integer, Field(ge=1, le=64)]
+    nets: list[ScalarText] | None = None
+
+
+class ServoClassEntry(InputModel):
+    """``electrical.servo``: the servo class and its stall current."""
+
+    servo_class: FreeText = Field("", alias="class")
+    stall_current_a: Current
+
+
+class ElectricalEntry(InputModel):
+    """``electrical``: what the copper must carry."""
+
+    copper_oz: Annotated[Positive, Field(le=20)]
+    max_temperature_rise_c: Annotated[Positive, Field(le=200)]
+    input_voltage_v: tuple[Positive, Positive]
+    input_voltage_abs_max_v: Positive
+    servo: ServoClassEntry
+    supplies: dict[ScalarText, SupplyEntry] | None = None
+    mounting_hole_keepout_mm: Positive
+
+
+class NetClassEntry(InputModel):
+    """A net class: a supply's nets and current, or its own nets and ``current_a``."""
+
+    supply: ScalarText | None = None
+    nets: list[ScalarText] | None = None
+    current_a: Current | None = None
+    min_width_mm: NonNegative = 0.0
+
+
+class PourEntry(InputModel):
+    """A copper pour: rectangles ``[x0, y0, x1, y1]`` (board mm) of one net on one layer."""
+
+    net: ScalarText
+    layer: Literal["F.Cu", "B.Cu"]
+    name: FreeText = ""
+    rects: list[tuple[Number, Number, Number, Number]] = Field(min_length=1)
+    admits: list[ScalarText] | None = None
+
+
+class SilkEntry(InputModel):
+    """A free silkscreen text."""
+
+    text: ScalarText
+    at: Point
+
+
+class CircuitFile(InputModel):
+    """The board's circuit file (``pcb/data/skymega_smd.yaml``)."""
+
+    name: ScalarText | None = None
+    title: FreeText = ""
+    revision: FreeText = ""
+    electrical: ElectricalEntry
+    net_classes: dict[ScalarText, NetClassEntry] | None = None
+    pours: list[PourEntry] | None = None
+    silk: list[SilkEntry] | None = None
+    parts: dict[ScalarText, PartEntry] = Field(min_length=1)
+
+
 def load_circuit(path: Path | None = None) -> Circuit:
     """Read and check a circuit file (default: the SkyMegaSMD board).
 
     Raises:
-        PcbError: a part lacks a field, a pin has no net, or a net has only one pin.
+        PcbError: unreadable or malformed file, a bad field (every one at once), a pin
+            without a net, a net with only one pin, an unknown supply or connector.
     """
     path = Path(path) if path is not None else CIRCUIT_FILE
-    return _load(str(path.resolve()))
+    source = path.name
+    data = read_bytes(path, error=PcbError, what="circuit")
+    return _parse(data, source, path.stem)
 
 
-@cache
-def _load(path: str) -> Circuit:
-    source = Path(path).name
-    try:
-        raw = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as error:
-        raise PcbError(f"cannot read circuit: {error}", source=source) from error
-    parts = []
-    for reference, fields in (raw.get("parts") or {}).items():
-        missing = [key for key in _REQUIRED if key not in fields]
-        if missing:
-            raise PcbError(f"missing {', '.join(missing)}", source=source, field=reference)
-        x_mm, y_mm, rotation = (float(v) for v in fields["at"])
-        labels = fields.get("labels") or {}
-        side = str(labels.get("side", "below"))
-        if any(s not in LABEL_SIDES for s in side.split("+")):
-            raise PcbError(f"labels.side must be one of {LABEL_SIDES}", source=source,
-                           field=str(reference))  # fmt: skip
-        parts.append(
-            Part(
-                reference=str(reference),
-                symbol=str(fields["symbol"]),
-                footprint=str(fields["footprint"]),
-                value=str(fields["value"]),
-                mpn=str(fields["mpn"]),
-                manufacturer=str(fields["manufacturer"]),
-                thesis_line=str(fields["thesis_line"]),
-                description=str(fields.get("description", "")),
-                x_mm=x_mm,
-                y_mm=y_mm,
-                rotation_deg=rotation,
-                pins={str(k): str(v) for k, v in fields["pins"].items()},
-                pin_labels=tuple(str(n) for n in labels.get("names") or ()),
-                label_side=side,
-            )
-        )
-    parts.sort(key=lambda p: natural_key(p.reference))
-    electrical = _electrical(raw.get("electrical"), source)
+@lru_cache(maxsize=8)
+def _parse(data: bytes, source: str, stem: str) -> Circuit:
+    parsed = load_data(data, suffix=".yaml", source=source, error=PcbError)
+    spec = validate(CircuitFile, parsed, source=source, error=PcbError)
+    electrical = _electrical(spec.electrical, source)
+    parts = sorted(
+        (_part(str(reference), entry) for reference, entry in spec.parts.items()),
+        key=lambda p: natural_key(p.reference),
+    )
     circuit = Circuit(
-        name=str(raw.get("name", Path(path).stem)),
-        title=str(raw.get("title", "")),
-        revision=str(raw.get("revision", "")),
+        name=spec.name or stem,
+        title=spec.title,
+        revision=spec.revision,
         parts=tuple(parts),
         electrical=electrical,
-        net_classes=_net_classes(raw.get("net_classes") or {}, electrical, source),
-        pours=_pours(raw.get("pours") or [], source),
-        silk_texts=tuple(
-            SilkText(str(s["text"]), *(float(v) for v in s["at"])) for s in raw.get("silk") or ()
-        ),
+        net_classes=_net_classes(spec.net_classes or {}, electrical, source),
+        pours=_pours(spec.pours or [], source),
+        silk_texts=tuple(SilkText(s.text, *s.at) for s in spec.silk or ()),
     )
     nets = circuit.nets()
     for net, members in nets.items():
@@ -267,94 +358,103 @@ def _load(path: str) -> Circuit:
     return circuit
 
 
-def _number(fields: dict, key: str, source: str, where: str) -> float:
-    try:
-        value = float(fields[key])
-    except (KeyError, TypeError, ValueError):
-        raise PcbError(f"{key} missing or not a number", source=source, field=where) from None
-    if value <= 0:
-        raise PcbError(f"{key} must be > 0", source=source, field=where)
-    return value
-
-
-def _electrical(raw: object, source: str) -> Electrical:
-    if not isinstance(raw, dict):
-        raise PcbError("missing the electrical section", source=source, field="electrical")
-    servo = raw.get("servo") or {}
-    stall = _number(servo, "stall_current_a", source, "electrical.servo")
-    supplies = []
-    for name, fields in (raw.get("supplies") or {}).items():
-        servos = int(_number(fields, "servos", source, f"electrical.supplies.{name}"))
-        supplies.append(
-            Supply(
-                name=str(name),
-                connector=str(fields.get("connector", "")),
-                servos=servos,
-                nets=tuple(str(n) for n in fields.get("nets") or ()),
-                current_a=round(servos * stall, 6),
-            )
-        )
-    low, high = (float(v) for v in raw.get("input_voltage_v") or (0, 0))
-    if not 0 < low <= high:
-        raise PcbError("input_voltage_v must be [min, max] > 0", source=source, field="electrical")
-    return Electrical(
-        copper_oz=_number(raw, "copper_oz", source, "electrical"),
-        max_temperature_rise_c=_number(raw, "max_temperature_rise_c", source, "electrical"),
-        input_voltage_v=(low, high),
-        input_voltage_abs_max_v=_number(raw, "input_voltage_abs_max_v", source, "electrical"),
-        servo_class=str(servo.get("class", "")),
-        stall_current_a=stall,
-        supplies=tuple(supplies),
-        mounting_hole_keepout_mm=_number(raw, "mounting_hole_keepout_mm", source, "electrical"),
+def _part(reference: str, entry: PartEntry) -> Part:
+    labels = entry.labels or LabelsEntry()
+    x_mm, y_mm, rotation = entry.at
+    return Part(
+        reference=reference,
+        symbol=entry.symbol,
+        footprint=entry.footprint,
+        value=entry.value,
+        mpn=entry.mpn,
+        manufacturer=entry.manufacturer,
+        thesis_line=entry.thesis_line,
+        description=entry.description,
+        x_mm=x_mm,
+        y_mm=y_mm,
+        rotation_deg=rotation,
+        pins=dict(entry.pins),
+        pin_labels=tuple(labels.names or ()),
+        label_side=labels.side,
     )
 
 
-def _net_classes(raw: dict, electrical: Electrical, source: str) -> tuple[NetClass, ...]:
+def _electrical(raw: ElectricalEntry, source: str) -> Electrical:
+    stall = raw.servo.stall_current_a
+    supplies = tuple(
+        Supply(
+            name=str(name),
+            connector=fields.connector,
+            servos=fields.servos,
+            nets=tuple(fields.nets or ()),
+            current_a=round(fields.servos * stall, 6),
+        )
+        for name, fields in (raw.supplies or {}).items()
+    )
+    low, high = raw.input_voltage_v
+    if not low <= high:
+        raise PcbError(
+            "input_voltage_v must be [min, max] > 0",
+            source=source,
+            field="electrical.input_voltage_v",
+        )
+    return Electrical(
+        copper_oz=raw.copper_oz,
+        max_temperature_rise_c=raw.max_temperature_rise_c,
+        input_voltage_v=(low, high),
+        input_voltage_abs_max_v=raw.input_voltage_abs_max_v,
+        servo_class=raw.servo.servo_class,
+        stall_current_a=stall,
+        supplies=supplies,
+        mounting_hole_keepout_mm=raw.mounting_hole_keepout_mm,
+    )
+
+
+def _net_classes(
+    raw: dict[str, NetClassEntry], electrical: Electrical, source: str
+) -> tuple[NetClass, ...]:
     supplies = {s.name: s for s in electrical.supplies}
     classes = []
     for name, fields in raw.items():
         where = f"net_classes.{name}"
-        if "supply" in fields:
-            supply = supplies.get(str(fields["supply"]))
+        if fields.supply is not None:
+            supply = supplies.get(fields.supply)
             if supply is None:
-                raise PcbError(f"unknown supply {fields['supply']!r}", source=source, field=where)
+                raise PcbError(f"unknown supply {fields.supply!r}", source=source, field=where)
             nets, current = supply.nets, supply.current_a
+        elif fields.current_a is None:
+            raise PcbError(
+                "a net class needs a supply or current_a", source=source, field=f"{where}.current_a"
+            )
         else:
-            nets = tuple(str(n) for n in fields.get("nets") or ())
-            current = _number(fields, "current_a", source, where)
+            nets, current = tuple(fields.nets or ()), fields.current_a
         ipc = ipc2221.track_width_mm(
             current,
             temperature_rise_c=electrical.max_temperature_rise_c,
             copper_oz=electrical.copper_oz,
         )
-        width = max(ipc2221.round_up(ipc), float(fields.get("min_width_mm", 0.0)))
+        width = max(ipc2221.round_up(ipc), fields.min_width_mm)
         rise = ipc2221.temperature_rise_c(current, width_mm=width, copper_oz=electrical.copper_oz)
         classes.append(NetClass(str(name), nets, current, width, ipc, rise))
     return tuple(classes)
 
 
-def _pours(raw: list, source: str) -> tuple[Pour, ...]:
+def _pours(raw: list[PourEntry], source: str) -> tuple[Pour, ...]:
     pours = []
     for index, fields in enumerate(raw):
-        where = f"pours[{index}]"
-        layer = str(fields.get("layer", ""))
-        if layer not in POUR_LAYERS:
-            raise PcbError(f"layer must be one of {POUR_LAYERS}", source=source, field=where)
-        rects = []
-        for rect in fields.get("rects") or ():
-            x0, y0, x1, y1 = (float(v) for v in rect)
+        for rect in fields.rects:
+            x0, y0, x1, y1 = rect
             if not (x0 < x1 and y0 < y1):
-                raise PcbError(f"rectangle {rect} is empty", source=source, field=where)
-            rects.append((x0, y0, x1, y1))
-        if not rects:
-            raise PcbError("a pour needs rectangles", source=source, field=where)
+                raise PcbError(
+                    f"rectangle {list(rect)} is empty", source=source, field=f"pours[{index}].rects"
+                )
         pours.append(
             Pour(
-                net=str(fields.get("net", "")),
-                layer=layer,
-                name=str(fields.get("name", "")),
-                rects=tuple(rects),
-                admits=tuple(str(n) for n in fields.get("admits") or ()),
+                net=fields.net,
+                layer=fields.layer,
+                name=fields.name,
+                rects=tuple(fields.rects),
+                admits=tuple(fields.admits or ()),
             )
         )
     return tuple(pours)

@@ -25,6 +25,7 @@ from pydantic import BaseModel
 from hormodular.errors import HormodularError
 from hormodular.inputs.model import (
     Flag,
+    FreeText,
     InputModel,
     Integer,
     NonNegative,
@@ -58,6 +59,7 @@ __all__ = [
     "DEFAULT_LIMITS",
     "TOML_SUFFIXES",
     "Flag",
+    "FreeText",
     "InputModel",
     "Integer",
     "Limits",

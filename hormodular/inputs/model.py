@@ -52,8 +52,10 @@ def _scalar_text(value: Any) -> Any:
     return str(value)
 
 
-#: A string; an unquoted YAML number or date is taken as its text (``year: 2014``).
+#: A non-empty string; an unquoted YAML number or date is taken as its text (``year: 2014``).
 ScalarText = Annotated[str, BeforeValidator(_scalar_text), StringConstraints(min_length=1)]
+#: Like :data:`ScalarText`, but may be empty.
+FreeText = Annotated[str, BeforeValidator(_scalar_text)]
 
 
 class InputModel(BaseModel):
