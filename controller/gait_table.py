@@ -8,13 +8,13 @@ naming the ID, never a silent zero.
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from hormodular.controller.errors import GaitTableError
 from hormodular.fileio import write_text_atomic
+from hormodular.inputs import parse_rows, read_text, whole_number
 
 _HEADER = "# Gait table written by hormodular (Octave text: {what})\n"
 
@@ -26,42 +26,6 @@ class GaitParameters:
     amplitude_deg: float
     offset_deg: float
     phase_deg: float
-
-
-def _rows(text: str, *, columns: int, source: str, what: str) -> list[tuple[int, list[float]]]:
-    """``(line number, values)`` of each data row; checks column count and finiteness."""
-    rows = []
-    for number, line in enumerate(text.splitlines(), start=1):
-        data = line.split("#", 1)[0].strip()
-        if not data:
-            continue
-        parts = data.split()
-        if len(parts) != columns:
-            raise GaitTableError(
-                f"expected {columns} columns ({what}), got {len(parts)}",
-                source=source,
-                field=f"line {number}",
-            )
-        try:
-            values = [float(p) for p in parts]
-        except ValueError:
-            raise GaitTableError(
-                f"not a number in {data!r}", source=source, field=f"line {number}"
-            ) from None
-        if not all(math.isfinite(v) for v in values):
-            raise GaitTableError(
-                f"non-finite value in {data!r}", source=source, field=f"line {number}"
-            )
-        rows.append((number, values))
-    return rows
-
-
-def _key(value: float, *, source: str, line: int, what: str) -> int:
-    if not value.is_integer() or value < 0:
-        raise GaitTableError(
-            f"{what} {value:g} is not a non-negative integer", source=source, field=f"line {line}"
-        )
-    return int(value)
 
 
 def format_number(value: float) -> str:
@@ -141,8 +105,13 @@ class GaitTable:
                 source=source,
             )
         entries: dict[int, GaitParameters] = {}
-        for line, values in _rows(text, columns=4, source=source, what="ID amplitude offset phase"):
-            module_id = _key(values[0], source=source, line=line, what="ID")
+        rows = parse_rows(
+            text, columns=4, what="ID amplitude offset phase", source=source, error=GaitTableError
+        )
+        for line, values in rows:
+            module_id = whole_number(
+                values[0], what="ID", line=line, source=source, error=GaitTableError
+            )
             if module_id in entries:
                 raise GaitTableError(
                     f"duplicate ID {module_id}", source=source, field=f"line {line}"
@@ -198,10 +167,13 @@ class FrequencyTable:
             GaitTableError: wrong column count, bad numbers, negative frequency, duplicates.
         """
         entries: dict[int, float] = {}
-        for line, (key_value, hz) in _rows(
-            text, columns=2, source=source, what="configurationID Hz"
-        ):
-            key = _key(key_value, source=source, line=line, what="configuration ID")
+        rows = parse_rows(
+            text, columns=2, what="configurationID Hz", source=source, error=GaitTableError
+        )
+        for line, (key_value, hz) in rows:
+            key = whole_number(
+                key_value, what="configuration ID", line=line, source=source, error=GaitTableError
+            )
             if key in entries:
                 raise GaitTableError(
                     f"duplicate configuration {key}", source=source, field=f"line {line}"
@@ -216,10 +188,7 @@ class FrequencyTable:
 
 def _read(path: str | os.PathLike[str]) -> tuple[str, str]:
     file = Path(path)
-    try:
-        return file.read_text(encoding="utf-8"), str(file)
-    except OSError as error:
-        raise GaitTableError(f"cannot read: {error.strerror}", source=str(file)) from None
+    return read_text(file, error=GaitTableError, what="table"), str(file)
 
 
 def load_gait_table(path: str | os.PathLike[str]) -> GaitTable:

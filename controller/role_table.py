@@ -9,17 +9,41 @@ of such files is a *library* (signature -> table).
 from __future__ import annotations
 
 import functools
-import math
 import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import Annotated
+
+from pydantic import Field
 
 from hormodular.controller.errors import GaitTableError
 from hormodular.controller.gait_table import GaitParameters, GaitTable, format_number
 from hormodular.fileio import write_text_atomic
+from hormodular.inputs import (
+    FreeText,
+    InputModel,
+    Text,
+    TextInteger,
+    TextNumber,
+    parse_keyed_rows,
+    read_text,
+    validate,
+)
 from hormodular.robots import Robot
+
+#: The ``# key: value`` header lines a role table may have.
+_HEADER_KEYS = frozenset({"signature", "frequency_hz", "robot", "configuration_id"})
+
+
+class RoleTableHeader(InputModel):
+    """The header of a role table (values are the text after ``# key:``)."""
+
+    signature: Text
+    frequency_hz: Annotated[TextNumber, Field(ge=0)]
+    robot: FreeText = ""
+    configuration_id: Annotated[TextInteger, Field(ge=0)] | None = None
 
 
 @dataclass
@@ -79,43 +103,24 @@ class RoleGaitTable:
             GaitTableError: missing signature or frequency, bad rows, duplicate roles.
         """
         header: dict[str, str] = {}
+        for line in text.splitlines():
+            key, colon, value = line.strip().removeprefix("#").partition(":")
+            if line.strip().startswith("#") and colon and key.strip() in _HEADER_KEYS:
+                header[key.strip()] = value.strip()
+        rows = parse_keyed_rows(
+            text,
+            columns=4,
+            what="role_id amplitude offset phase",
+            source=source,
+            error=GaitTableError,
+        )
         entries: dict[str, GaitParameters] = {}
-        for number, line in enumerate(text.splitlines(), start=1):
-            stripped = line.strip()
-            if not stripped:
-                continue
-            if stripped.startswith("#"):
-                key, colon, value = stripped[1:].partition(":")
-                if colon and key.strip() in {
-                    "signature",
-                    "frequency_hz",
-                    "robot",
-                    "configuration_id",
-                }:
-                    header[key.strip()] = value.strip()
-                continue
-            parts = stripped.split()
-            if len(parts) != 4:
+        for number, role, values in rows:
+            if role in entries:
                 raise GaitTableError(
-                    f"expected 4 columns (role_id amplitude offset phase), got {len(parts)}",
-                    source=source,
-                    field=f"line {number}",
+                    f"duplicate role {role}", source=source, field=f"line {number}"
                 )
-            try:
-                values = [float(p) for p in parts[1:]]
-            except ValueError:
-                raise GaitTableError(
-                    f"not a number in {stripped!r}", source=source, field=f"line {number}"
-                ) from None
-            if not all(math.isfinite(v) for v in values):
-                raise GaitTableError(
-                    f"non-finite value in {stripped!r}", source=source, field=f"line {number}"
-                )
-            if parts[0] in entries:
-                raise GaitTableError(
-                    f"duplicate role {parts[0]}", source=source, field=f"line {number}"
-                )
-            entries[parts[0]] = GaitParameters(*values)
+            entries[role] = GaitParameters(*values)
         if "signature" not in header and _looks_id_keyed(text):
             raise GaitTableError(
                 "a gait table keyed by module ID (ID A O PHI), not a role table: give it as "
@@ -128,21 +133,13 @@ class RoleGaitTable:
                 raise GaitTableError(
                     f"missing '# {required}:' header", source=source, field=required
                 )
-        try:
-            frequency = float(header["frequency_hz"])
-            configuration = (
-                int(header["configuration_id"]) if "configuration_id" in header else None
-            )
-        except ValueError:
-            raise GaitTableError(
-                "bad number in the header", source=source, field="header"
-            ) from None
+        fields = validate(RoleTableHeader, header, source=source, error=GaitTableError)
         return cls(
-            signature=header["signature"],
+            signature=fields.signature,
             entries=entries,
-            frequency_hz=frequency,
-            robot=header.get("robot", ""),
-            configuration_id=configuration,
+            frequency_hz=fields.frequency_hz,
+            robot=fields.robot,
+            configuration_id=fields.configuration_id,
             source=source,
         )
 
@@ -154,10 +151,7 @@ def load_role_gait_table(path: str | os.PathLike[str]) -> RoleGaitTable:
         GaitTableError: unreadable or malformed file.
     """
     file = Path(path)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except OSError as error:
-        raise GaitTableError(f"cannot read: {error.strerror}", source=str(file)) from None
+    text = read_text(file, error=GaitTableError, what="role table")
     return RoleGaitTable.from_text(text, source=str(file))
 
 

@@ -26,7 +26,7 @@ from hormodular.robots.model import (
 )
 
 
-def _quarter_turn(degrees: float) -> float:
+def quarter_turn(degrees: float) -> float:
     """A multiple of 90 degrees, normalised to [0, 360)."""
     quarter_turns = degrees / 90.0
     if abs(quarter_turns - round(quarter_turns)) > 1e-9:
@@ -53,7 +53,7 @@ _CONNECTOR_SCHEMA = {
 ModuleIndex = Annotated[Integer, Field(ge=0)]
 #: An angle in degrees, a multiple of 90, stored normalised to [0, 360).
 QuarterTurn = Annotated[
-    Number, AfterValidator(_quarter_turn), Field(description="degrees, a multiple of 90")
+    Number, AfterValidator(quarter_turn), Field(description="degrees, a multiple of 90")
 ]
 #: A connector name (case-insensitive) or number, stored as its index 0..3.
 Connector = Annotated[int, BeforeValidator(_connector), WithJsonSchema(_CONNECTOR_SCHEMA)]

@@ -14,30 +14,19 @@ from pathlib import Path
 from typing import Annotated
 
 from lxml import etree
-from pydantic import BeforeValidator, Field
+from pydantic import AfterValidator, Field
 
-from hormodular.inputs import InputModel, parse_xml, validate
+from hormodular.inputs import InputModel, TextInteger, TextNumber, parse_xml, validate
 from hormodular.robots.model import CONNECTOR_NAMES, Robot, RobotFileError, read_robot_text
-from hormodular.robots.validate import Connector, QuarterTurn, RawLink, RawModule, build_robot
+from hormodular.robots.validate import Connector, RawLink, RawModule, build_robot, quarter_turn
 
 # Global settings of the original file that are kept as metadata.
 _METADATA_TAGS = ("simulationFile", "gaitTableFolder", "frequencyTable", "serialPort")
 
 
-def _number_text(value: object) -> object:
-    """XML holds text: ``" 90 "`` is the number 90; anything else is left to the type."""
-    if isinstance(value, str):
-        try:
-            number = float(value.strip())
-        except ValueError:
-            raise ValueError(f"expected a number, got {value!r}") from None
-        return int(number) if number.is_integer() and abs(number) < 2**53 else number
-    return value
-
-
 #: A number written as element text or an attribute.
-_XmlIndex = Annotated[int, BeforeValidator(_number_text), Field(ge=0, strict=True)]
-_XmlAngle = Annotated[QuarterTurn, BeforeValidator(_number_text)]
+_XmlIndex = Annotated[TextInteger, Field(ge=0)]
+_XmlAngle = Annotated[TextNumber, AfterValidator(quarter_turn)]
 
 
 class XmlOrientation(InputModel):

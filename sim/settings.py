@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from hormodular.inputs import Flag, Integer, NonNegative, Positive, validate
+from hormodular.sim.errors import SimError
 
 
 @dataclass(frozen=True)
@@ -60,26 +66,26 @@ class SimSettings:
             ``numpy.random.default_rng(seed)``; ``None`` drops the robot exactly.
     """
 
-    time_step_s: float = 1.0 / 250.0
-    planar_time_step_s: float = 1.0 / 50.0
-    planar_solver_iterations: int = 30
-    solver_iterations: int = 100
-    solver_residual_threshold: float = 1e-4
-    friction: float = 0.5
-    drop_height_m: float = 0.005
-    settle_s: float = 1.0
-    trajectory_rate_hz: float = 10.0
-    servo_p_gain: float = 8.3
-    servo_deadband_deg: float = 0.0
-    merge_fixed_links: bool = True
-    collision: str = "pieces"
-    contact_breaking_threshold_m: float = 0.002
-    mujoco_time_step_s: float = 0.004
-    mujoco_iterations: int = 100
-    mujoco_tolerance: float = 1e-8
-    mujoco_cone: str = "pyramidal"
-    mujoco_noslip_iterations: int = 0
-    seed: int | None = None
+    time_step_s: Annotated[Positive, Field(le=1.0 / 240.0 + 1e-12)] = 1.0 / 250.0
+    planar_time_step_s: Annotated[Positive, Field(le=1.0 / 50.0 + 1e-12)] = 1.0 / 50.0
+    planar_solver_iterations: Annotated[Integer, Field(ge=1)] = 30
+    solver_iterations: Annotated[Integer, Field(ge=1)] = 100
+    solver_residual_threshold: Annotated[Positive, Field(le=0.01)] = 1e-4
+    friction: NonNegative = 0.5
+    drop_height_m: NonNegative = 0.005
+    settle_s: NonNegative = 1.0
+    trajectory_rate_hz: Positive = 10.0
+    servo_p_gain: Positive = 8.3
+    servo_deadband_deg: NonNegative = 0.0
+    merge_fixed_links: Flag = True
+    collision: Literal["pieces", "hull"] = "pieces"
+    contact_breaking_threshold_m: Annotated[Positive, Field(le=0.1)] = 0.002
+    mujoco_time_step_s: Annotated[Positive, Field(le=0.01)] = 0.004
+    mujoco_iterations: Annotated[Integer, Field(ge=1)] = 100
+    mujoco_tolerance: Annotated[NonNegative, Field(le=0.01)] = 1e-8
+    mujoco_cone: Literal["pyramidal", "elliptic"] = "pyramidal"
+    mujoco_noslip_iterations: Annotated[Integer, Field(ge=0)] = 0
+    seed: Annotated[Integer, Field(ge=0, lt=2**32)] | None = None
 
     def drop_jitter(self) -> tuple[float, float, float]:
         """``(dx_m, dy_m, yaw_rad)`` added to the drop pose (zeros without a seed)."""
@@ -115,33 +121,10 @@ class SimSettings:
         )
 
     def validated(self) -> SimSettings:
-        """Return self, or raise :class:`SimError` naming the first bad field."""
-        from hormodular.sim.errors import SimError
+        """Return self, or raise :class:`SimError` naming every field out of its range.
 
-        checks = {
-            "time_step_s": 0 < self.time_step_s <= 1.0 / 240.0 + 1e-12,
-            "planar_time_step_s": 0 < self.planar_time_step_s <= 1.0 / 50.0 + 1e-12,
-            "solver_iterations": self.solver_iterations >= 1,
-            "solver_residual_threshold": 0 < self.solver_residual_threshold <= 0.01,
-            "planar_solver_iterations": self.planar_solver_iterations >= 1,
-            "friction": self.friction >= 0,
-            "drop_height_m": self.drop_height_m >= 0,
-            "seed": self.seed is None or 0 <= self.seed < 2**32,
-            "settle_s": self.settle_s >= 0,
-            "trajectory_rate_hz": self.trajectory_rate_hz > 0,
-            "servo_p_gain": self.servo_p_gain > 0,
-            "servo_deadband_deg": self.servo_deadband_deg >= 0,
-            "collision": self.collision in ("hull", "pieces"),
-            "contact_breaking_threshold_m": 0 < self.contact_breaking_threshold_m <= 0.1,
-            "mujoco_time_step_s": 0 < self.mujoco_time_step_s <= 0.01,
-            "mujoco_iterations": self.mujoco_iterations >= 1,
-            "mujoco_tolerance": 0 <= self.mujoco_tolerance <= 0.01,
-            "mujoco_cone": self.mujoco_cone in ("pyramidal", "elliptic"),
-            "mujoco_noslip_iterations": self.mujoco_noslip_iterations >= 0,
-        }
-        for name, ok in checks.items():
-            if not ok:
-                raise SimError(
-                    f"invalid value {getattr(self, name)!r}", source="SimSettings", field=name
-                )
+        The ranges are the ones declared on the fields (checked by pydantic through
+        :func:`hormodular.inputs.validate`).
+        """
+        validate(SimSettings, asdict(self), source="SimSettings", error=SimError)
         return self

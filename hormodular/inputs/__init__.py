@@ -33,11 +33,13 @@ from hormodular.inputs.model import (
     Positive,
     ScalarText,
     Text,
+    TextInteger,
+    TextNumber,
     problems_of,
     raise_problems,
     validate,
 )
-from hormodular.inputs.octave import parse_rows, whole_number
+from hormodular.inputs.octave import parse_keyed_rows, parse_rows, whole_number
 from hormodular.inputs.parse import (
     TOML_SUFFIXES,
     check_depth,
@@ -68,12 +70,15 @@ __all__ = [
     "Positive",
     "ScalarText",
     "Text",
+    "TextInteger",
+    "TextNumber",
     "check_depth",
     "check_size",
     "decode_text",
     "load_data",
     "load_document",
     "parse_document",
+    "parse_keyed_rows",
     "parse_rows",
     "parse_toml",
     "parse_xml",

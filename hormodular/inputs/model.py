@@ -11,6 +11,7 @@ for a misspelt one.
 from __future__ import annotations
 
 import difflib
+import functools
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -23,13 +24,14 @@ from pydantic import (
     ConfigDict,
     Field,
     StringConstraints,
+    TypeAdapter,
     ValidationError,
 )
 from pydantic import Strict as _Strict
 
 from hormodular.errors import HormodularError
 
-M = TypeVar("M", bound=BaseModel)
+M = TypeVar("M")
 
 #: A finite number (an integer is accepted; a boolean, a string, NaN or infinity is not).
 Number = Annotated[float, _Strict(), AllowInfNan(False)]
@@ -56,6 +58,23 @@ def _scalar_text(value: Any) -> Any:
 ScalarText = Annotated[str, BeforeValidator(_scalar_text), StringConstraints(min_length=1)]
 #: Like :data:`ScalarText`, but may be empty.
 FreeText = Annotated[str, BeforeValidator(_scalar_text)]
+
+
+def _number_text(value: Any) -> Any:
+    """Text that holds a number (``" 90 "``) as that number; anything else unchanged."""
+    if not isinstance(value, str):
+        return value
+    try:
+        number = float(value.strip())
+    except ValueError:
+        raise ValueError(f"expected a number, got {_short(value)}") from None
+    return int(number) if number.is_integer() and abs(number) < 2**53 else number
+
+
+#: A finite number, also written as text (XML element text, a table header).
+TextNumber = Annotated[Number, BeforeValidator(_number_text)]
+#: A whole number, also written as text.
+TextInteger = Annotated[Integer, BeforeValidator(_number_text)]
 
 
 class InputModel(BaseModel):
@@ -184,7 +203,7 @@ def _problem(error: Any) -> str:
     return f"{error['msg'][:1].lower()}{error['msg'][1:]}{got}"
 
 
-def problems_of(exc: ValidationError, model: type[BaseModel]) -> list[tuple[str, str]]:
+def problems_of(exc: ValidationError, model: type) -> list[tuple[str, str]]:
     """``(dotted field, problem)`` of every error, unknown keys with a did-you-mean.
 
     A misspelt key (``widht_mm``) and the required field it was meant to be
@@ -231,6 +250,11 @@ def raise_problems(
     raise error(f"{len(problems)} problems: {listed}", source=source)
 
 
+@functools.lru_cache(maxsize=64)
+def _adapter(model: type) -> TypeAdapter:
+    return TypeAdapter(model)
+
+
 def validate(
     model: type[M],
     data: Any,
@@ -239,7 +263,8 @@ def validate(
     error: type[HormodularError],
     context: dict[str, Any] | None = None,
 ) -> M:
-    """``data`` validated as ``model``.
+    """``data`` validated as ``model`` (an :class:`InputModel`, or a dataclass whose fields
+    declare their constraints with ``Annotated``).
 
     Raises:
         error: every bad field of ``data`` at once (see :func:`problems_of`); a top level
@@ -249,7 +274,9 @@ def validate(
         what = "an empty file" if data is None else f"a {type(data).__name__}"
         raise error(f"the file must hold a mapping of fields, got {what}", source=source)
     try:
-        return model.model_validate(data, context=context)
+        if issubclass(model, BaseModel):
+            return model.model_validate(data, context=context)
+        return _adapter(model).validate_python(data, context=context)
     except ValidationError as exc:
         raise_problems(problems_of(exc, model), source=source, error=error)
         raise  # unreachable: a ValidationError always has at least one error

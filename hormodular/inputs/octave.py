@@ -3,9 +3,50 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 from hormodular.errors import HormodularError
 from hormodular.inputs.read import DEFAULT_LIMITS, Limits
+
+
+def _data_rows(
+    text: str,
+    *,
+    columns: int,
+    what: str,
+    source: str,
+    error: type[HormodularError],
+    limits: Limits,
+) -> Iterator[tuple[int, str, list[str]]]:
+    """``(line number, row text, columns)`` of each data row, the column count checked."""
+    count = 0
+    for number, line in enumerate(text.splitlines(), start=1):
+        data = line.split("#", 1)[0].strip()
+        if not data:
+            continue
+        parts = data.split()
+        if len(parts) != columns:
+            raise error(
+                f"expected {columns} columns ({what}), got {len(parts)}",
+                source=source,
+                field=f"line {number}",
+            )
+        count += 1
+        if count > limits.max_nodes:
+            raise error(f"more than {limits.max_nodes} rows", source=source)
+        yield number, data, parts
+
+
+def _numbers(
+    parts: list[str], *, data: str, line: int, source: str, error: type[HormodularError]
+) -> list[float]:
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise error(f"not a number in {data!r}", source=source, field=f"line {line}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise error(f"non-finite value in {data!r}", source=source, field=f"line {line}")
+    return values
 
 
 def parse_rows(
@@ -29,30 +70,28 @@ def parse_rows(
         error: a row with another column count, a value that is not a finite number, or
             more rows than ``limits.max_nodes``; ``field`` is ``line N``.
     """
-    rows = []
-    for number, line in enumerate(text.splitlines(), start=1):
-        data = line.split("#", 1)[0].strip()
-        if not data:
-            continue
-        parts = data.split()
-        if len(parts) != columns:
-            raise error(
-                f"expected {columns} columns ({what}), got {len(parts)}",
-                source=source,
-                field=f"line {number}",
-            )
-        try:
-            values = [float(p) for p in parts]
-        except ValueError:
-            raise error(
-                f"not a number in {data!r}", source=source, field=f"line {number}"
-            ) from None
-        if not all(math.isfinite(v) for v in values):
-            raise error(f"non-finite value in {data!r}", source=source, field=f"line {number}")
-        rows.append((number, values))
-        if len(rows) > limits.max_nodes:
-            raise error(f"more than {limits.max_nodes} rows", source=source)
-    return rows
+    rows = _data_rows(text, columns=columns, what=what, source=source, error=error, limits=limits)
+    return [
+        (line, _numbers(parts, data=data, line=line, source=source, error=error))
+        for line, data, parts in rows
+    ]
+
+
+def parse_keyed_rows(
+    text: str,
+    *,
+    columns: int,
+    what: str,
+    source: str,
+    error: type[HormodularError],
+    limits: Limits = DEFAULT_LIMITS,
+) -> list[tuple[int, str, list[float]]]:
+    """``(line number, key, values)``: as :func:`parse_rows`, the first column kept as text."""
+    rows = _data_rows(text, columns=columns, what=what, source=source, error=error, limits=limits)
+    return [
+        (line, parts[0], _numbers(parts[1:], data=data, line=line, source=source, error=error))
+        for line, data, parts in rows
+    ]
 
 
 def whole_number(
