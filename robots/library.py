@@ -73,15 +73,21 @@ def load_robot(name_or_path: str | os.PathLike[str]) -> Robot:
     )
 
 
-def robot_from_bytes(data: bytes, *, source: str, default_name: str) -> Robot:
-    """A robot from the bytes of a file (an upload): XML when it starts with ``<``, else YAML.
+def robot_from_bytes(
+    data: bytes, *, source: str, default_name: str, suffix: str | None = None
+) -> Robot:
+    """A robot from the bytes of a file (an upload), read as :func:`load_robot` reads a file.
 
-    The same steps and messages as :func:`load_robot` for a file of those bytes.
+    Args:
+        suffix: the file name's suffix: ``.xml`` is XML, ``.yaml``/``.yml`` native YAML;
+            without one of those, text starting with ``<`` is XML.
 
     Raises:
         RobotFileError: too large, not UTF-8, malformed or an invalid robot.
     """
     check_size(data, source=source, error=RobotFileError)
     text = decode_text(data, source=source, error=RobotFileError)
-    parse = parse_robot_xml if text.lstrip().startswith("<") else parse_robot_yaml
+    kind = (suffix or "").lower()
+    xml = kind == ".xml" or (kind not in {".yaml", ".yml"} and text.lstrip().startswith("<"))
+    parse = parse_robot_xml if xml else parse_robot_yaml
     return parse(text, source=source, default_name=default_name)

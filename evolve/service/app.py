@@ -344,8 +344,9 @@ def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
     from hormodular.robots import robot_from_bytes, robot_to_yaml
 
     try:
+        source = _upload_source(filename)
         robot = robot_from_bytes(
-            data, source=_upload_source(filename), default_name="uploaded-robot"
+            data, source=source, default_name="uploaded-robot", suffix=PurePosixPath(source).suffix
         )
     except HormodularError as error:
         raise invalid("robot_file", error.message) from None
