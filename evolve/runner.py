@@ -18,22 +18,30 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
+from pydantic import BeforeValidator, Field, ValidationError, model_validator
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.executor import Executor
 from hormodular.evolve.fitness import (
     DEFAULT_SERVO,
-    ENGINES,
     EvaluationTask,
     evaluate_task,
     load_run_servo,
 )
 from hormodular.evolve.genome import GaitBounds, GaitGenome, thesis_bounds
-from hormodular.evolve.optimizer import OPTIMIZERS, Optimizer, make_optimizer, optimizer_from_state
+from hormodular.evolve.optimizer import Optimizer, make_optimizer, optimizer_from_state
+from hormodular.inputs import (
+    InputModel,
+    Text,
+    TextInteger,
+    TextNumber,
+    problems_of,
+    raise_problems,
+)
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -47,11 +55,29 @@ STATE_VERSION = 1
 FitnessFunction = Callable[[EvaluationTask], float]
 
 
-@dataclass(frozen=True)
-class RunSpec:
-    """What to evolve and with what budget. Validated on construction.
+def _bounds_dict(value: object) -> object:
+    """A :class:`GaitBounds` given in code, as the mapping the model reads."""
+    return value.to_dict() if isinstance(value, GaitBounds) else value
 
-    Args:
+
+class BoundsOverrides(InputModel):
+    """Limits that replace thesis Table 7.1's for the run's robot (degrees, Hz)."""
+
+    amplitude_max_deg: Annotated[TextNumber, Field(gt=0, le=90)] | None = None
+    offset_max_deg: Annotated[TextNumber, Field(ge=0, le=90)] | None = None
+    phase_max_deg: Annotated[TextNumber, Field(gt=0, le=360)] | None = None
+    frequency_max_hz: Annotated[TextNumber, Field(gt=0, le=10)] | None = None
+    joint_limit_deg: Annotated[TextNumber, Field(gt=0, le=90)] | None = None
+
+
+class RunSpec(InputModel):
+    """What to evolve and with what budget: the one model of ``evolve run`` and the service.
+
+    Numbers may also be given as text (the service's form fields). Constructing one
+    validates it; a bad field raises :class:`EvolveError` naming it (every bad field at
+    once), then the robot, servo and board are loaded.
+
+    Attributes:
         robot: bundled robot name or robot file path.
         optimizer: ``"de"`` (thesis Algorithm 1) or ``"cmaes"``.
         population: individuals per generation (≥ 4).
@@ -59,7 +85,7 @@ class RunSpec:
         time_s: simulated seconds per evaluation (> 0).
         seed: seed of the optimiser's random generator (≥ 0).
         engine: simulator engine, ``"bullet"``, ``"planar"`` or ``"mujoco"``.
-        bounds: parameter limits; ``None`` = thesis Table 7.1 for this robot.
+        bounds: parameter limits overriding thesis Table 7.1's for this robot.
         de_f, de_cr: DE differential weight and crossover rate (thesis: 1, 0.9).
         cmaes_sigma0: CMA-ES initial step size in gene units.
         servo: the modules' servo, a built-in name or a servo file (an absolute path, so a
@@ -71,50 +97,30 @@ class RunSpec:
         EvolveError: naming the field at fault (``population``, ``time_s``, ``robot``...).
     """
 
-    robot: str
-    optimizer: str = "de"
-    population: int = 40
-    generations: int = 16
-    time_s: float = 30.0
-    seed: int = 1
-    engine: str = "bullet"
-    bounds: GaitBounds | None = None
-    de_f: float = 1.0
-    de_cr: float = 0.9
-    cmaes_sigma0: float = 0.5
-    servo: str = DEFAULT_SERVO
-    pcb: str | None = None
+    robot: Annotated[Text, Field(max_length=4096, examples=["MultiDof-7-tripod"])]
+    optimizer: Literal["de", "cmaes"] = "de"
+    population: Annotated[TextInteger, Field(ge=4)] = 40
+    generations: Annotated[TextInteger, Field(ge=1)] = 16
+    time_s: Annotated[TextNumber, Field(gt=0)] = 30.0
+    seed: Annotated[TextInteger, Field(ge=0, lt=2**32)] = 1
+    engine: Literal["bullet", "planar", "mujoco"] = "bullet"
+    bounds: Annotated[BoundsOverrides | None, BeforeValidator(_bounds_dict)] = None
+    de_f: Annotated[TextNumber, Field(ge=0, le=2)] = 1.0
+    de_cr: Annotated[TextNumber, Field(ge=0, le=1)] = 0.9
+    cmaes_sigma0: Annotated[TextNumber, Field(gt=0)] = 0.5
+    servo: Text = DEFAULT_SERVO
+    pcb: Text | None = None
 
-    def __post_init__(self) -> None:
-        if self.optimizer not in OPTIMIZERS:
-            raise EvolveError(
-                f"unknown optimiser {self.optimizer!r} (choose from {', '.join(OPTIMIZERS)})",
-                field="optimizer",
-            )
-        if int(self.population) != self.population or self.population < 4:
-            raise EvolveError(f"must be an integer ≥ 4, got {self.population}", field="population")
-        if int(self.generations) != self.generations or self.generations < 1:
-            raise EvolveError(
-                f"must be an integer ≥ 1, got {self.generations}", field="generations"
-            )
-        if not (math.isfinite(self.time_s) and self.time_s > 0):
-            raise EvolveError(
-                f"must be a positive number of seconds, got {self.time_s}", field="time_s"
-            )
-        if int(self.seed) != self.seed or self.seed < 0:
-            raise EvolveError(f"must be an integer ≥ 0, got {self.seed}", field="seed")
-        if self.engine not in ENGINES:
-            raise EvolveError(
-                f"unknown engine {self.engine!r} (choose from {', '.join(ENGINES)})", field="engine"
-            )
-        if not 0.0 <= self.de_f <= 2.0:
-            raise EvolveError(f"must be in [0, 2], got {self.de_f}", field="de_f")
-        if not 0.0 <= self.de_cr <= 1.0:
-            raise EvolveError(f"must be in [0, 1], got {self.de_cr}", field="de_cr")
-        if not self.cmaes_sigma0 > 0.0:
-            raise EvolveError(f"must be positive, got {self.cmaes_sigma0}", field="cmaes_sigma0")
-        if not self.robot or not str(self.robot).strip():
-            raise EvolveError("no robot given", field="robot")
+    def __init__(self, **data: Any) -> None:
+        try:
+            super().__init__(**data)
+        except ValidationError as exc:
+            raise_problems(problems_of(exc, type(self)), source=None, error=EvolveError)
+            raise
+
+    @model_validator(mode="after")
+    def _loads(self) -> RunSpec:
+        """The robot, servo and board must load, and the pair must make a module."""
         self.load_robot()
         if self.servo != DEFAULT_SERVO or self.pcb is not None:
             # Refuse a servo, board or pair that cannot make a module before any worker
@@ -123,6 +129,8 @@ class RunSpec:
 
             servo = load_run_servo(self.servo, self.pcb)
             layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
+        self.resolved_bounds  # noqa: B018 - refuses overrides that make no GaitBounds
+        return self
 
     def load_robot(self) -> Robot:
         """Load the robot; an unknown name or bad file becomes an EvolveError on ``robot``."""
@@ -135,8 +143,11 @@ class RunSpec:
 
     @property
     def resolved_bounds(self) -> GaitBounds:
-        """The bounds in force: the given ones, or Table 7.1's for this robot."""
-        return self.bounds or thesis_bounds(Path(self.robot).stem)
+        """The bounds in force: Table 7.1's for this robot with the overrides applied."""
+        base = thesis_bounds(Path(self.robot).stem)
+        if self.bounds is None:
+            return base
+        return base.replace(**self.bounds.model_dump(exclude_none=True))
 
     def optimizer_options(self) -> dict[str, float]:
         """Keyword options of the chosen optimiser."""
@@ -146,20 +157,14 @@ class RunSpec:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict (JSON); ``bounds`` is always the resolved bounds."""
-        data = asdict(self)
+        data = self.model_dump()
         data["bounds"] = self.resolved_bounds.to_dict()
         return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RunSpec:
         """Inverse of :meth:`to_dict`; unknown keys are an error."""
-        unknown = set(data) - set(cls.__dataclass_fields__)
-        if unknown:
-            raise EvolveError(f"unknown field(s) {sorted(unknown)}", field="spec")
-        values = dict(data)
-        if values.get("bounds") is not None:
-            values["bounds"] = GaitBounds.from_dict(values["bounds"])
-        return cls(**values)
+        return cls(**data)
 
 
 @dataclass(frozen=True)

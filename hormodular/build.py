@@ -17,6 +17,7 @@ from hormodular.importable import module_exists
 
 #: Build stages in data-flow order.
 BUILD_STAGES: tuple[str, ...] = (
+    "hormodular.schemabuild",
     "hormodular.robots.build",
     "hormodular.cad.build",
     "hormodular.cad.printbuild",
@@ -28,7 +29,10 @@ BUILD_STAGES: tuple[str, ...] = (
 )
 
 #: Stages that are not their folder's ``build`` module.
-STAGE_NAMES: dict[str, str] = {"hormodular.cad.printbuild": "print"}
+STAGE_NAMES: dict[str, str] = {
+    "hormodular.cad.printbuild": "print",
+    "hormodular.schemabuild": "schemas",
+}
 
 
 @dataclass(frozen=True)

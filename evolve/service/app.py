@@ -8,7 +8,6 @@ the app's lifespan from :class:`ServiceSettings`, never at import.
 from __future__ import annotations
 
 import asyncio
-import dataclasses
 import json
 import logging
 import secrets
@@ -31,6 +30,7 @@ from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
+from hormodular.evolve.runner import RunSpec
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
@@ -38,12 +38,12 @@ from hormodular.evolve.service.schemas import (
     Health,
     ReplayOut,
     RunDetail,
-    RunRequest,
     RunSummary,
     RunTimings,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
 from hormodular.evolve.service.store import FINAL_STATUSES, RunRecord, RunStore
+from hormodular.inputs import problems_of
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
 
@@ -156,13 +156,13 @@ def create_app(
 
     def openapi() -> dict[str, Any]:
         # POST /api/runs reads its body by hand (JSON or multipart), so FastAPI does not see
-        # RunRequest: add its schema to the components the request body refers to.
+        # RunSpec: add its schema to the components the request body refers to.
         schema = generate_openapi()
         components = schema.setdefault("components", {}).setdefault("schemas", {})
-        if "RunRequest" not in components:
-            request = RunRequest.model_json_schema(ref_template="#/components/schemas/{model}")
+        if "RunSpec" not in components:
+            request = RunSpec.model_json_schema(ref_template="#/components/schemas/{model}")
             components.update(request.pop("$defs", {}))
-            components["RunRequest"] = request
+            components["RunSpec"] = request
         return schema
 
     app.openapi = openapi  # type: ignore[method-assign]
@@ -265,11 +265,12 @@ def detail(run: RunRecord) -> RunDetail:
 # -- creating runs -------------------------------------------------------------------------
 async def _read_request(
     request: Request, settings: ServiceSettings
-) -> tuple[RunRequest, bytes, str | None]:
+) -> tuple[dict[str, Any], bytes, str | None]:
     """The run request from a JSON body or a multipart form (fields + ``robot_file``).
 
     Returns:
-        ``(request, uploaded bytes, uploaded file name)``.
+        ``(fields, uploaded bytes, uploaded file name)``; the fields are validated as a
+        :class:`RunSpec` by :func:`_create`.
     """
     content_type = request.headers.get("content-type", "")
     upload = b""
@@ -302,15 +303,12 @@ async def _read_request(
             raise invalid("body", "not valid JSON") from None
     if len(upload) > settings.max_upload_bytes:
         raise HTTPException(413, f"robot file larger than {settings.max_upload_bytes} bytes")
-    try:
-        return RunRequest.model_validate(payload), upload, filename
-    except ValidationError as error:
-        raise RequestValidationError(
-            [{**e, "loc": ("body", *e["loc"])} for e in error.errors(include_url=False)]
-        ) from None
+    if not isinstance(payload, dict):
+        raise invalid("body", "must be a JSON object of RunSpec fields")
+    return payload, upload, filename
 
 
-def _check_budget(body: RunRequest, settings: ServiceSettings) -> None:
+def _check_budget(body: RunSpec, settings: ServiceSettings) -> None:
     limits = (
         ("population", body.population, settings.max_population),
         ("generations", body.generations, settings.max_generations),
@@ -353,43 +351,46 @@ def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
     return robot.name, robot_to_yaml(robot)
 
 
+def _run_spec(fields: dict[str, Any], robot: str) -> RunSpec:
+    """The request's :class:`RunSpec` (its robot chosen), or a 422 naming every bad field."""
+    from hormodular.cad import builtin_pcbs, builtin_servos
+
+    for key, known in (("servo", builtin_servos()), ("pcb", builtin_pcbs())):
+        if key in fields and fields[key] not in known:
+            raise invalid(key, f"this service builds only {', '.join(known)}", fields[key])
+    try:
+        return RunSpec.model_validate({**fields, "robot": robot})
+    except ValidationError as error:
+        raise RequestValidationError(
+            [
+                {"type": "value_error", "loc": ("body", *field.split(".")), "msg": problem}
+                for field, problem in problems_of(error, RunSpec)
+            ]
+        ) from None
+    except HormodularError as error:  # the robot, servo or board cannot make the run
+        raise invalid(error.field or "body", error.problem) from None
+
+
 def _create(
-    body: RunRequest, upload: bytes, filename: str | None, service: ServiceContext
+    fields: dict[str, Any], upload: bytes, filename: str | None, service: ServiceContext
 ) -> RunRecord:
     """Validate the request against the engine and store the run (runs in a thread)."""
-    from hormodular.evolve.errors import EvolveError
-    from hormodular.evolve.runner import RunSpec
     from hormodular.robots import bundled_robot_names
 
     robot_yaml: str | None = None
+    given = fields.get("robot")
     if upload:
         robot_name, robot_yaml = _parse_upload(upload, filename)
         robot = str(materialise_robot(robot_yaml, service.settings.robots_dir))
-    elif body.robot is None:
+    elif given is None:
         raise invalid("robot", "give a bundled robot name or upload a robot_file")
-    elif body.robot not in bundled_robot_names():
+    elif given not in bundled_robot_names():
         names = ", ".join(bundled_robot_names())
-        raise invalid("robot", f"unknown robot {body.robot!r}; bundled robots: {names}", body.robot)
+        raise invalid("robot", f"unknown robot {given!r}; bundled robots: {names}", given)
     else:
-        robot_name = robot = body.robot
-    try:
-        spec = RunSpec(
-            robot=robot,
-            optimizer=body.optimizer,
-            population=body.population,
-            generations=body.generations,
-            time_s=body.time_s,
-            seed=body.seed,
-            engine=body.engine,
-        )
-        if body.bounds is not None:
-            overrides = body.bounds.model_dump(exclude_none=True)
-            spec = dataclasses.replace(spec, bounds=spec.resolved_bounds.replace(**overrides))
-    except EvolveError as error:
-        where = error.field or "body"
-        if where.endswith(("_deg", "_hz")):
-            where = f"bounds.{where}"
-        raise invalid(where, error.problem) from None
+        robot_name = robot = str(given)
+    spec = _run_spec(fields, robot)
+    _check_budget(spec, service.settings)
     spec_data = spec.to_dict()
     if robot_yaml is not None:
         spec_data["robot"] = robot_name  # the server-side path is chosen again at run time
@@ -433,11 +434,11 @@ def _api_router() -> APIRouter:
             "requestBody": {
                 "required": True,
                 "content": {
-                    "application/json": {"schema": {"$ref": "#/components/schemas/RunRequest"}},
+                    "application/json": {"schema": {"$ref": "#/components/schemas/RunSpec"}},
                     "multipart/form-data": {
                         "schema": {
                             "type": "object",
-                            "description": "the RunRequest fields as form fields "
+                            "description": "the RunSpec fields as form fields "
                             "(bounds as JSON) plus an uploaded robot file (YAML or XML)",
                             "properties": {"robot_file": {"type": "string", "format": "binary"}},
                         }
@@ -447,9 +448,8 @@ def _api_router() -> APIRouter:
         },
     )
     async def create_run(request: Request, service: Context) -> RunSummary:
-        """Queue a run: JSON :class:`RunRequest`, or a form with an uploaded ``robot_file``."""
+        """Queue a run: a JSON :class:`RunSpec`, or its fields as a form with a ``robot_file``."""
         body, upload, filename = await _read_request(request, service.settings)
-        _check_budget(body, service.settings)
         run = await run_in_threadpool(_create, body, upload, filename, service)
         service.scheduler.wake()
         return summary(run)

@@ -1,35 +1,13 @@
-"""The evolve service's request and response models (pydantic): what its HTTP API speaks."""
+"""The evolve service's response models (pydantic): what its HTTP API answers.
+
+A request is a :class:`hormodular.evolve.runner.RunSpec`, the model ``evolve run`` reads too.
+"""
 
 from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
-
-
-class BoundsIn(BaseModel):
-    """Overrides of the gait-parameter limits (thesis Table 7.1 by default)."""
-
-    model_config = ConfigDict(extra="forbid")
-    amplitude_max_deg: float | None = Field(None, gt=0, le=90)
-    offset_max_deg: float | None = Field(None, ge=0, le=90)
-    phase_max_deg: float | None = Field(None, gt=0, le=360)
-    frequency_max_hz: float | None = Field(None, gt=0, le=10)
-    joint_limit_deg: float | None = Field(None, gt=0, le=90)
-
-
-class RunRequest(BaseModel):
-    """A new run. ``robot`` is a bundled robot name, unless a robot file is uploaded."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-    robot: str | None = Field(None, min_length=1, max_length=200, examples=["MultiDof-7-tripod"])
-    optimizer: Literal["de", "cmaes"] = "de"
-    population: int = Field(40, ge=4)
-    generations: int = Field(16, ge=1)
-    time_s: float = Field(30.0, gt=0)
-    seed: int = Field(1, ge=0, lt=2**32)
-    engine: Literal["bullet", "planar", "mujoco"] = "bullet"
-    bounds: BoundsIn | None = None
+from pydantic import BaseModel, Field
 
 
 class RunSummary(BaseModel):

@@ -152,8 +152,19 @@ def _context(error: Any, key: str) -> Any:
     return (error.get("ctx") or {}).get(key)
 
 
-def _problem(error: Any) -> str:
-    """Our wording of one pydantic error (pydantic's own for the rare others)."""
+def _is_integer_field(model: type, loc: Sequence[int | str]) -> bool:
+    """True when the field at ``loc`` holds an ``int``."""
+    parent = _model_at(model, loc[:-1]) if loc else None
+    field = _field_by_key(parent, loc[-1]) if parent is not None else None
+    return field is not None and _unwrap(field.annotation) is int
+
+
+def _problem(error: Any, *, integer: bool = False) -> str:
+    """Our wording of one pydantic error (pydantic's own for the rare others).
+
+    Args:
+        integer: the field holds an integer (a bound then reads "an integer ≥ 4").
+    """
     kind = error["type"]
     value = error.get("input")
     got = f", got {_short(value)}"
@@ -187,7 +198,7 @@ def _problem(error: Any) -> str:
         limit = _context(error, key)
         if isinstance(limit, float) and limit.is_integer():
             limit = int(limit)
-        return f"must be {phrase} {limit}{got}"
+        return f"must be {'an integer ' if integer else ''}{phrase} {limit}{got}"
     if kind == "too_short":
         least = _context(error, "min_length")
         return "must not be empty" if least == 1 else f"needs at least {least} entries"
@@ -232,13 +243,14 @@ def problems_of(exc: ValidationError, model: type) -> list[tuple[str, str]]:
         loc = tuple(error["loc"])
         if error["type"] == "extra_forbidden" or loc in merged:
             continue
-        found.append((_dotted(loc), _problem(error)))
+        integer = _is_integer_field(model, loc)
+        found.append((_dotted(loc), _problem(error, integer=integer)))
     order = {field: index for index, field in enumerate(_dotted(tuple(e["loc"])) for e in errors)}
     return sorted(found, key=lambda item: order.get(item[0], 0))
 
 
 def raise_problems(
-    problems: Sequence[tuple[str, str]], *, source: str, error: type[HormodularError]
+    problems: Sequence[tuple[str, str]], *, source: str | None, error: type[HormodularError]
 ) -> None:
     """Raise every problem of a file at once (one field: that field); nothing when empty."""
     if not problems:

@@ -83,7 +83,7 @@ def test_health_and_openapi(client: TestClient) -> None:
     for ref in set(re.findall(r'"\$ref": "#/components/schemas/([^"]+)"', text)):
         assert ref in schema["components"]["schemas"], ref
     assert "#/$defs/" not in text
-    request = schema["components"]["schemas"]["RunRequest"]
+    request = schema["components"]["schemas"]["RunSpec"]
     assert {"robot", "optimizer", "population", "generations", "time_s", "seed"} <= set(
         request["properties"]
     )
