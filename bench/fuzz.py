@@ -7,8 +7,8 @@ service's upload endpoint (FastAPI TestClient) gets mutated robot files and must
 with the CLI: 422 with the CLI's very message where ``robots --check`` exits 2.
 
 An example *crashes* when it raises anything but the format's error class, takes more
-than 5 s, leaves a partial output file behind a failed command, or the CLI and the
-service disagree.
+than 5 s of CPU (or 60 s of wall time), leaves a partial output file behind a failed
+command, or the CLI and the service disagree.
 
     .venv/bin/python -m hormodular.bench.fuzz --examples 10000 --json
     {"robot-yaml": {"examples": 10000, "crashes": 0, "slowest_s": 0.41}, ...}
@@ -39,31 +39,54 @@ from hypothesis import strategies as st
 from hormodular.bench.mutate import Mutant, mutants
 from hormodular.errors import HormodularError
 
-#: The longest an example may take (s).
+#: The most CPU time an example may take (s); the machine may be shared, so CPU time, not
+#: wall time, tells a hang from a wait for a core.
 TIME_LIMIT_S = 5.0
+#: The most wall time an example may take (s), against a loader that blocks.
+WALL_LIMIT_S = 60.0
 
 
 class Hang(Exception):
-    """An example ran longer than :data:`TIME_LIMIT_S`."""
+    """An example ran longer than :data:`TIME_LIMIT_S` (CPU) or :data:`WALL_LIMIT_S`."""
+
+
+@dataclass
+class Timer:
+    """CPU seconds of a block and whether a limit fired (even if its exception was lost)."""
+
+    cpu_s: float = 0.0
+    fired: bool = False
 
 
 @contextlib.contextmanager
-def time_limit(seconds: float) -> Iterator[None]:
-    """Raise :class:`Hang` in the block after ``seconds`` (main thread only; else unlimited)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
+def time_limit(cpu_s: float = TIME_LIMIT_S, wall_s: float = WALL_LIMIT_S) -> Iterator[Timer]:
+    """Raise :class:`Hang` in the block past ``cpu_s`` CPU or ``wall_s`` wall seconds.
+
+    The limits need the main thread (signals); elsewhere the block is only timed.
+    """
+    timer = Timer()
+    start = time.process_time()
+    main = threading.current_thread() is threading.main_thread()
+    previous: dict[int, Any] = {}
 
     def expire(signum: int, frame: object) -> None:
-        raise Hang(f"longer than {seconds} s")
+        timer.fired = True
+        raise Hang(f"longer than {cpu_s} s CPU or {wall_s} s wall")
 
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    if main:
+        for signum in (signal.SIGPROF, signal.SIGALRM):
+            previous[signum] = signal.signal(signum, expire)
+        signal.setitimer(signal.ITIMER_PROF, cpu_s)
+        signal.setitimer(signal.ITIMER_REAL, wall_s)
     try:
-        yield
+        yield timer
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        if main:
+            signal.setitimer(signal.ITIMER_PROF, 0)
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            for signum, handler in previous.items():
+                signal.signal(signum, handler)
+        timer.cpu_s = time.process_time() - start
 
 
 @dataclass
@@ -73,7 +96,7 @@ class Stats:
     Attributes:
         examples: examples run.
         crashes: examples that crashed (see the module docstring).
-        slowest_s: the longest example (s).
+        slowest_s: the longest example (CPU seconds of this process).
         loaded: examples that gave a valid object (or exit 0, or 201).
         first_crashes: descriptions of the first few crashes (mutant and traceback).
     """
@@ -285,6 +308,13 @@ FORMATS: tuple[FileFormat, ...] = (
 )
 
 
+def _hang(timer: Timer, mutant: Mutant) -> str | None:
+    """The crash report of an example that ran past a limit (None if it did not)."""
+    if timer.fired or timer.cpu_s > TIME_LIMIT_S:
+        return f"{mutant.describe()}: took {timer.cpu_s:.1f} s CPU (a hang)"
+    return None
+
+
 def _describe_crash(what: str, error: BaseException) -> str:
     lines = traceback.format_exception(type(error), error, error.__traceback__)
     return f"{what}: {''.join(lines[-3:]).strip()}"
@@ -295,19 +325,19 @@ def check_file(fmt: FileFormat, mutant: Mutant, folder: Path) -> tuple[float, bo
     error = _error_classes()[fmt.error]
     path = folder / mutant.name
     path.write_bytes(mutant.data)
-    start = time.perf_counter()
-    try:
-        with time_limit(TIME_LIMIT_S):
+    loaded, crash = False, None
+    with time_limit() as timer:
+        try:
             fmt.load(path)
-        return time.perf_counter() - start, True, None
-    except error:
-        return time.perf_counter() - start, False, None
-    except BaseException as exc:  # the point: anything else is a crash
-        if isinstance(exc, KeyboardInterrupt):
-            raise
-        return time.perf_counter() - start, False, _describe_crash(mutant.describe(), exc)
-    finally:
-        path.unlink(missing_ok=True)
+            loaded = True
+        except error:
+            pass
+        except BaseException as exc:  # the point: anything else is a crash
+            if isinstance(exc, KeyboardInterrupt):
+                raise
+            crash = _describe_crash(mutant.describe(), exc)
+    path.unlink(missing_ok=True)
+    return timer.cpu_s, loaded, crash or _hang(timer, mutant)
 
 
 # -- the command line ---------------------------------------------------------------------
@@ -390,19 +420,20 @@ def check_cli(command: CliCommand, mutant: Mutant, folder: Path) -> tuple[float,
     out_dir = folder / "out"
     out_dir.mkdir(exist_ok=True)
     out = out_dir / "result.yaml"
-    start = time.perf_counter()
     argv = command.argv(path, out)
     try:
-        with time_limit(TIME_LIMIT_S):
+        with time_limit() as timer:
             status, stderr = run_cli(argv)
     except BaseException as exc:
         if isinstance(exc, KeyboardInterrupt):
             raise
-        return time.perf_counter() - start, False, _describe_crash(mutant.describe(), exc)
-    seconds = time.perf_counter() - start
-    crash = None
+        return timer.cpu_s, False, _describe_crash(mutant.describe(), exc)
+    seconds = timer.cpu_s
+    crash = _hang(timer, mutant)
     left = sorted(p.name for p in out_dir.iterdir())
-    if status not in (0, 2):
+    if crash:
+        pass
+    elif status not in (0, 2):
         crash = f"exit {status}"
     elif "Traceback" in stderr:
         crash = "a traceback on stderr"
@@ -444,16 +475,17 @@ def service_client(folder: Path) -> Iterator[Any]:
 def check_upload(client: Any, mutant: Mutant, folder: Path) -> tuple[float, bool, str | None]:
     """Upload one mutant: 201, 413 or 422, and the CLI's verdict and message for the bytes."""
     files = {"robot_file": (mutant.name, mutant.data, "application/octet-stream")}
-    start = time.perf_counter()
     try:
-        with time_limit(TIME_LIMIT_S):
+        with time_limit() as timer:
             response = client.post("/api/runs", data=TINY_RUN, files=files)
     except BaseException as exc:
         if isinstance(exc, KeyboardInterrupt):
             raise
-        return time.perf_counter() - start, False, _describe_crash(mutant.describe(), exc)
-    seconds = time.perf_counter() - start
+        return timer.cpu_s, False, _describe_crash(mutant.describe(), exc)
+    seconds = timer.cpu_s
     what = f"upload of {mutant.describe()}"
+    if _hang(timer, mutant):
+        return seconds, False, f"{what}: {_hang(timer, mutant)}"
     if response.status_code not in (201, 413, 422):
         return seconds, False, f"{what}: status {response.status_code}"
     (folder / mutant.name).write_bytes(mutant.data)
@@ -497,14 +529,18 @@ def check_settings(changes: dict[str, Any]) -> tuple[float, bool, str | None]:
     from hormodular.sim.errors import SimError
     from hormodular.sim.settings import SimSettings
 
-    start = time.perf_counter()
-    try:
-        SimSettings(**changes).validated()
-        return time.perf_counter() - start, True, None
-    except SimError:
-        return time.perf_counter() - start, False, None
-    except Exception as exc:
-        return time.perf_counter() - start, False, _describe_crash(repr(changes), exc)
+    loaded, crash = False, None
+    with time_limit() as timer:
+        try:
+            SimSettings(**changes).validated()
+            loaded = True
+        except SimError:
+            pass
+        except Exception as exc:
+            crash = _describe_crash(repr(changes), exc)
+    if timer.fired or timer.cpu_s > TIME_LIMIT_S:
+        crash = f"{changes!r}: took {timer.cpu_s:.1f} s CPU (a hang)"
+    return timer.cpu_s, loaded, crash
 
 
 # -- running ------------------------------------------------------------------------------

@@ -23,10 +23,11 @@ from hormodular.controller.gait_table import GaitParameters, GaitTable, format_n
 from hormodular.fileio import write_text_atomic
 from hormodular.inputs import (
     FreeText,
+    FromText,
     InputModel,
+    Integer,
+    Number,
     Text,
-    TextInteger,
-    TextNumber,
     parse_keyed_rows,
     read_text,
     validate,
@@ -41,9 +42,9 @@ class RoleTableHeader(InputModel):
     """The header of a role table (values are the text after ``# key:``)."""
 
     signature: Text
-    frequency_hz: Annotated[TextNumber, Field(ge=0)]
+    frequency_hz: Annotated[Number, Field(ge=0), FromText]
     robot: FreeText = ""
-    configuration_id: Annotated[TextInteger, Field(ge=0)] | None = None
+    configuration_id: Annotated[Integer, Field(ge=0), FromText] | None = None
 
 
 @dataclass

@@ -35,10 +35,11 @@ from hormodular.evolve.fitness import (
 from hormodular.evolve.genome import GaitBounds, GaitGenome, thesis_bounds
 from hormodular.evolve.optimizer import Optimizer, make_optimizer, optimizer_from_state
 from hormodular.inputs import (
+    FromText,
     InputModel,
+    Integer,
+    Number,
     Text,
-    TextInteger,
-    TextNumber,
     problems_of,
     raise_problems,
 )
@@ -63,11 +64,11 @@ def _bounds_dict(value: object) -> object:
 class BoundsOverrides(InputModel):
     """Limits that replace thesis Table 7.1's for the run's robot (degrees, Hz)."""
 
-    amplitude_max_deg: Annotated[TextNumber, Field(gt=0, le=90)] | None = None
-    offset_max_deg: Annotated[TextNumber, Field(ge=0, le=90)] | None = None
-    phase_max_deg: Annotated[TextNumber, Field(gt=0, le=360)] | None = None
-    frequency_max_hz: Annotated[TextNumber, Field(gt=0, le=10)] | None = None
-    joint_limit_deg: Annotated[TextNumber, Field(gt=0, le=90)] | None = None
+    amplitude_max_deg: Annotated[Number, Field(gt=0, le=90), FromText] | None = None
+    offset_max_deg: Annotated[Number, Field(ge=0, le=90), FromText] | None = None
+    phase_max_deg: Annotated[Number, Field(gt=0, le=360), FromText] | None = None
+    frequency_max_hz: Annotated[Number, Field(gt=0, le=10), FromText] | None = None
+    joint_limit_deg: Annotated[Number, Field(gt=0, le=90), FromText] | None = None
 
 
 class RunSpec(InputModel):
@@ -99,15 +100,15 @@ class RunSpec(InputModel):
 
     robot: Annotated[Text, Field(max_length=4096, examples=["MultiDof-7-tripod"])]
     optimizer: Literal["de", "cmaes"] = "de"
-    population: Annotated[TextInteger, Field(ge=4)] = 40
-    generations: Annotated[TextInteger, Field(ge=1)] = 16
-    time_s: Annotated[TextNumber, Field(gt=0)] = 30.0
-    seed: Annotated[TextInteger, Field(ge=0, lt=2**32)] = 1
+    population: Annotated[Integer, Field(ge=4), FromText] = 40
+    generations: Annotated[Integer, Field(ge=1), FromText] = 16
+    time_s: Annotated[Number, Field(gt=0), FromText] = 30.0
+    seed: Annotated[Integer, Field(ge=0, lt=2**32), FromText] = 1
     engine: Literal["bullet", "planar", "mujoco"] = "bullet"
     bounds: Annotated[BoundsOverrides | None, BeforeValidator(_bounds_dict)] = None
-    de_f: Annotated[TextNumber, Field(ge=0, le=2)] = 1.0
-    de_cr: Annotated[TextNumber, Field(ge=0, le=1)] = 0.9
-    cmaes_sigma0: Annotated[TextNumber, Field(gt=0)] = 0.5
+    de_f: Annotated[Number, Field(ge=0, le=2), FromText] = 1.0
+    de_cr: Annotated[Number, Field(ge=0, le=1), FromText] = 0.9
+    cmaes_sigma0: Annotated[Number, Field(gt=0), FromText] = 0.5
     servo: Text = DEFAULT_SERVO
     pcb: Text | None = None
 

@@ -39,7 +39,7 @@ def schema_of(name: str) -> dict[str, Any]:
     return {
         "$schema": DRAFT,
         "$id": f"{name}.schema.json",
-        "description": f"{description}; generated from {reference} by 'hormodular build'",
+        "$comment": f"{description}; generated from {reference} by 'hormodular build'",
         **schema,
     }
 

@@ -16,7 +16,7 @@ from typing import Annotated
 from lxml import etree
 from pydantic import AfterValidator, Field
 
-from hormodular.inputs import InputModel, TextInteger, TextNumber, parse_xml, validate
+from hormodular.inputs import FromText, InputModel, Integer, Number, parse_xml, validate
 from hormodular.robots.model import CONNECTOR_NAMES, Robot, RobotFileError, read_robot_text
 from hormodular.robots.validate import Connector, RawLink, RawModule, build_robot, quarter_turn
 
@@ -25,8 +25,8 @@ _METADATA_TAGS = ("simulationFile", "gaitTableFolder", "frequencyTable", "serial
 
 
 #: A number written as element text or an attribute.
-_XmlIndex = Annotated[TextInteger, Field(ge=0)]
-_XmlAngle = Annotated[TextNumber, AfterValidator(quarter_turn)]
+_XmlIndex = Annotated[Integer, Field(ge=0), FromText]
+_XmlAngle = Annotated[Number, AfterValidator(quarter_turn), FromText]
 
 
 class XmlOrientation(InputModel):

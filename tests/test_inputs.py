@@ -139,7 +139,7 @@ def test_one_problem_names_its_field() -> None:
     assert error.field == "tabs.width_mm" and error.problem == "must be finite, got nan"
     negative = {"name": "x", "tabs": {"width_mm": -1, "height_mm": 1}}
     assert _raises(validate, Sample, negative, source="s", error=SampleError).problem == (
-        "must be > 0, got -1"
+        "must be positive, got -1"
     )
 
 
@@ -172,3 +172,23 @@ def test_octave_rows() -> None:
         parse_rows, "1 2\n1 nan 3\n", columns=2, what="a b", source="t", error=SampleError
     )
     assert error.field == "line 2"
+
+
+def test_the_docs_example_prints_what_the_page_says() -> None:
+    import ast
+    import re
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "inputs.md").read_text("utf-8")
+    block = next(b for b in re.findall(r"```python\n(.*?)```", page, re.S) if "robot_from_" in b)
+    namespace: dict[str, object] = {}
+    checked = 0
+    for statement in ast.parse(block).body:
+        source = ast.get_source_segment(block, statement) or ""
+        line = block.splitlines()[statement.end_lineno - 1]
+        if isinstance(statement, ast.Expr) and "  # " in line:
+            expected = ast.literal_eval(line.split("  # ", 1)[1])
+            assert eval(source, namespace) == expected
+            checked += 1
+        else:
+            exec(source, namespace)
+    assert checked == 2

@@ -71,10 +71,10 @@ def _number_text(value: Any) -> Any:
     return int(number) if number.is_integer() and abs(number) < 2**53 else number
 
 
-#: A finite number, also written as text (XML element text, a table header).
-TextNumber = Annotated[Number, BeforeValidator(_number_text)]
-#: A whole number, also written as text.
-TextInteger = Annotated[Integer, BeforeValidator(_number_text)]
+#: Put last in ``Annotated[Number, Field(...), FromText]``: the number may also be written
+#: as text (XML element text, a table header, a form field). Last, so the constraints
+#: before it stay in the JSON Schema.
+FromText = BeforeValidator(_number_text)
 
 
 class InputModel(BaseModel):
@@ -198,6 +198,8 @@ def _problem(error: Any, *, integer: bool = False) -> str:
         limit = _context(error, key)
         if isinstance(limit, float) and limit.is_integer():
             limit = int(limit)
+        if limit == 0 and key in ("gt", "ge"):
+            return f"must be {'positive' if key == 'gt' else 'zero or positive'}{got}"
         return f"must be {'an integer ' if integer else ''}{phrase} {limit}{got}"
     if kind == "too_short":
         least = _context(error, "min_length")

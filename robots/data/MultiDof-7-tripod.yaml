@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schemas/robot.schema.json
 # hormodular robot description (format: docs/robots.md)
 name: MultiDof-7-tripod
 metadata:

@@ -13,7 +13,7 @@ from hormodular.cli import main
     ("argv", "message"),
     [
         (["--population", "3"], "--population: must be an integer ≥ 4, got 3"),
-        (["--time", "-1"], "--time: must be > 0, got -1.0"),
+        (["--time", "-1"], "--time: must be positive, got -1.0"),
         (["--generations", "0"], "--generations: must be an integer ≥ 1, got 0"),
         (["--amplitude-max", "120"], "--amplitude-max: must be in (0, 90], got 120.0"),
         (["--de-cr", "1.5"], "--de-cr: must be ≤ 1, got 1.5"),

@@ -178,7 +178,7 @@ def _circuit_file(tmp_path, edit):
         (lambda t: t.replace("  Servo_A: {supply: A}", "  Servo_A: {supply: C}"),
          "net_classes.Servo_A: unknown supply 'C'"),
         (lambda t: t.replace("    stall_current_a: 1.0", "    stall_current_a: -1"),
-         "electrical.servo.stall_current_a: must be > 0, got -1"),
+         "electrical.servo.stall_current_a: must be positive, got -1"),
         (lambda t: t.replace("F.Cu, name: servo supply A", "In1.Cu, name: servo supply A"),
          "pours[0].layer: must be one of"),
     ],

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../docs/schemas/board.schema.json
 # The small board of the SG90 module: 35 x 35 mm, holes on the same 30 x 30 mm
 # square as every connector so it screws onto the module base.
 name: skymega-mini

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../docs/schemas/board.schema.json
 # SkyMega control board: 52 x 52 mm, 4 holes of 3 mm at (+-15, +-15).
 name: skymega
 description: SkyMega modular-robot controller board

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../docs/schemas/servo.schema.json
 # Futaba S3003 standard hobby servo, the servo of the original REPY-2.1 module.
 # Dimensions (mm) from the project's reference digest; ratings are public specs.
 name: futaba3003s

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../docs/schemas/servo.schema.json
 # TowerPro SG90 micro servo, the servo of the small REPY-2 variant.
 # Dimensions (mm) from the project's reference digest; ratings are public specs.
 name: towerpro-sg90
