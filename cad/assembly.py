@@ -28,7 +28,7 @@ import numpy as np
 from manifold3d import Manifold
 
 from hormodular.cad import parts
-from hormodular.cad.fasteners import Fastener, Prism, fastener_solid, prism_solid
+from hormodular.cad.fasteners import Fastener, fastener_prisms, fastener_solid, prism_solid
 from hormodular.cad.module import REPYModule
 
 #: A part starts this far clear of everything already placed.
@@ -157,24 +157,9 @@ def _without_nut(fastener: Fastener) -> Fastener:
 
 
 def _nut_solid(fastener: Fastener) -> Manifold:
-    """The nut of ``fastener`` alone."""
+    """The nut of ``fastener`` alone (the last of its prisms)."""
     assert fastener.nut is not None
-    axis = np.asarray(fastener.axis, dtype=float)
-    index = int(np.argmax(np.abs(axis)))
-    sign = float(np.sign(axis[index]))
-    origin = np.asarray(fastener.origin_mm, dtype=float)
-    others = (1, 2) if index == 0 else (0, 2)
-    face = float(fastener.nut.origin_mm[index])
-    span = sorted((face, face + sign * fastener.nut.spec.height_mm))
-    prism = Prism(
-        index,
-        (float(origin[others[0]]), float(origin[others[1]])),
-        span[0],
-        span[1],
-        fastener.nut.spec.across_corners_mm / 2,
-        6,
-    )
-    return prism_solid(prism)
+    return prism_solid(fastener_prisms(fastener)[-1])
 
 
 def _nut_direction(fastener: Fastener) -> tuple[float, float, float]:
