@@ -73,8 +73,9 @@ def test_repeated_builds_are_byte_identical(futaba_build, tmp_path):
     first = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
     second = sorted(p.relative_to(again) for p in again.rglob("*") if p.is_file())
     assert first == second
-    # 5 printable parts, assembly, parts.json, 7 collision pieces, 6 visual meshes.
-    assert len(first) == 20
+    # 5 printable parts, assembly, parts.json, 7 collision pieces, 10 visual meshes
+    # (lower, servo, and an upper half and a horn per horn variant).
+    assert len(first) == 24
     for relative in first:
         assert (out / relative).read_bytes() == (again / relative).read_bytes(), relative
 
