@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``bom`` command group."""
     parser = subparsers.add_parser("bom", help="bill of materials and cost reports")
     commands = parser.add_subparsers(dest="bom_command", metavar="COMMAND", required=True)

@@ -15,7 +15,34 @@ geometry name is touched.
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the names as the type checker sees them (loaded lazily at run time)
+    from hormodular.cad.errors import CadError as CadError
+    from hormodular.cad.errors import PcbSpecError as PcbSpecError
+    from hormodular.cad.errors import PrintabilityError as PrintabilityError
+    from hormodular.cad.errors import PrintProfileError as PrintProfileError
+    from hormodular.cad.errors import ServoSpecError as ServoSpecError
+    from hormodular.cad.errors import SlicerError as SlicerError
+    from hormodular.cad.export import build_parts as build_parts
+    from hormodular.cad.export import module_summary as module_summary
+    from hormodular.cad.layout import Fit as Fit
+    from hormodular.cad.layout import ModuleLayout as ModuleLayout
+    from hormodular.cad.layout import layout_for as layout_for
+    from hormodular.cad.module import CONNECTOR_NAMES as CONNECTOR_NAMES
+    from hormodular.cad.module import ConnectorFrame as ConnectorFrame
+    from hormodular.cad.module import LinkInertial as LinkInertial
+    from hormodular.cad.module import REPYModule as REPYModule
+    from hormodular.cad.pcb import Pcb as Pcb
+    from hormodular.cad.pcb import builtin_pcbs as builtin_pcbs
+    from hormodular.cad.pcb import load_pcb as load_pcb
+    from hormodular.cad.printplan import (
+        print_plan as print_plan,
+    )
+    from hormodular.cad.servo import Horn as Horn
+    from hormodular.cad.servo import Servo as Servo
+    from hormodular.cad.servo import builtin_servos as builtin_servos
+    from hormodular.cad.servo import load_servo as load_servo
 
 #: public name -> the submodule that defines it
 _EXPORTS: dict[str, str] = {

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
 log = logging.getLogger("hormodular.cad")
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``cad`` command group."""
     parser = subparsers.add_parser("cad", help="generate printable REPY-2.1 module parts")
     commands = parser.add_subparsers(dest="cad_command", metavar="COMMAND")

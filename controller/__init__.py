@@ -34,6 +34,7 @@ from hormodular.controller.network import (
     Discovery,
     HormoneNetwork,
     ModuleRole,
+    ProtocolName,
     discover,
 )
 from hormodular.controller.openloop import oscillators_for, run_open_loop
@@ -85,6 +86,7 @@ __all__ = [
     "OrientationError",
     "Oscillator",
     "OscillatorLimitWarning",
+    "ProtocolName",
     "RobotInterface",
     "SinusoidalOscillator",
     "StateChange",

@@ -7,13 +7,18 @@ import json
 import logging
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hormodular import argtypes
+
+if TYPE_CHECKING:
+    from hormodular.controller.role_table import RoleGaitTable
+    from hormodular.robots import Robot
 
 log = logging.getLogger("hormodular.controller")
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``id``, ``discover`` and ``hormone-bench`` to the command line."""
     id_parser = subparsers.add_parser(
         "id",
@@ -180,7 +185,9 @@ def add_protocol_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def check_role_tables(robot: object, tables: Mapping[str, object], paths: Sequence[Path]) -> None:
+def check_role_tables(
+    robot: Robot, tables: Mapping[str, RoleGaitTable], paths: Sequence[Path]
+) -> None:
     """Refuse ``--role-table`` files none of which is for ``robot``'s configuration.
 
     Without the check the robot silently runs the bundled table (or stands still).
@@ -194,15 +201,15 @@ def check_role_tables(robot: object, tables: Mapping[str, object], paths: Sequen
 
     if not tables:
         return
-    signature = discover(robot, protocol="general").signature  # type: ignore[arg-type]
+    signature = discover(robot, protocol="general").signature
     if signature in tables:
         return
     given = ", ".join(
-        f"{key}" + (f" ({table.robot})" if getattr(table, "robot", "") else "")
+        f"{key}" + (f" ({table.robot})" if table.robot else "")
         for key, table in sorted(tables.items())
     )
     raise ControllerError(
-        f"no role table for this robot: {robot.name} has signature {signature}, the "  # type: ignore[attr-defined]
+        f"no role table for this robot: {robot.name} has signature {signature}, the "
         f"files hold {given} (an 'evolve run' of this robot writes one, role-gait-table.txt; "
         "or drop --role-table)",
         source=", ".join(map(str, paths)),

@@ -15,6 +15,7 @@ neighbour, and information that is no longer refreshed (a detached module) dies 
 from __future__ import annotations
 
 import asyncio
+import functools
 import heapq
 import itertools
 from collections.abc import Callable, Sequence
@@ -25,8 +26,11 @@ import numpy as np
 
 from hormodular.controller.errors import ControllerError
 from hormodular.controller.hormones import Connector, Hormone
-from hormodular.controller.network import DEFAULT_PROTOCOL, HormoneNetwork
+from hormodular.controller.network import DEFAULT_PROTOCOL, HormoneNetwork, ProtocolName
 from hormodular.robots import Link, Robot
+
+#: What selects a module's gait: (configuration ID, final ID) or (signature, role ID).
+GaitKey = tuple[object, object]
 
 
 @dataclass(frozen=True)
@@ -88,15 +92,15 @@ class ConcurrentResult:
     stable: bool
     wrong_gait_s: float
     wrong_gait_after_s: float
-    final_keys: dict[int, tuple]
-    reference_keys: dict[int, tuple]
+    final_keys: dict[int, GaitKey]
+    reference_keys: dict[int, GaitKey]
     sent: int = 0
     lost: int = 0
     duplicated: int = 0
-    history: list[tuple[float, int, tuple]] = field(default_factory=list)
+    history: list[tuple[float, int, GaitKey]] = field(default_factory=list)
 
 
-def gait_key(protocol: str, state: Any) -> tuple:
+def gait_key(protocol: ProtocolName, state: Any) -> GaitKey:
     """What selects a module's gait: (configuration, final ID) or (signature, role ID)."""
     if protocol == "general":
         return (state.signature, state.role_id)
@@ -138,7 +142,7 @@ class _VirtualClock:
 def run_concurrent(
     robot: Robot,
     *,
-    protocol: str = DEFAULT_PROTOCOL,
+    protocol: ProtocolName = DEFAULT_PROTOCOL,
     settings: ConcurrentSettings = ConcurrentSettings(),
     events: Sequence[ReconfigurationEvent] = (),
     reference_robot: Robot | None = None,
@@ -164,7 +168,7 @@ def run_concurrent(
     return asyncio.run(_run(robot, protocol, settings, events, reference_keys))
 
 
-def lock_step_keys(robot: Robot, *, protocol: str) -> dict[int, tuple]:
+def lock_step_keys(robot: Robot, *, protocol: ProtocolName) -> dict[int, GaitKey]:
     """Module index -> gait key after the lock-step network has settled (the reference).
 
     ``robot`` may be disconnected (a detached limb runs as its own little robot).
@@ -177,10 +181,10 @@ def lock_step_keys(robot: Robot, *, protocol: str) -> dict[int, tuple]:
 
 async def _run(
     robot: Robot,
-    protocol: str,
+    protocol: ProtocolName,
     settings: ConcurrentSettings,
     events: Sequence[ReconfigurationEvent],
-    reference_keys: dict[int, tuple],
+    reference_keys: dict[int, GaitKey],
 ) -> ConcurrentResult:
     options = {"settle_periods": settings.settle_periods} if protocol == "thesis" else {}
     network = HormoneNetwork(
@@ -193,7 +197,7 @@ async def _run(
     seeds = np.random.SeedSequence(settings.seed).spawn(robot.module_count + 1)
     link_rng = np.random.default_rng(seeds[-1])
     counts = {"sent": 0, "lost": 0, "duplicated": 0}
-    history: list[tuple[float, int, tuple]] = []
+    history: list[tuple[float, int, GaitKey]] = []
     keys = {i: gait_key(protocol, m.state) for i, m in enumerate(network.modules)}
     for index, key in keys.items():
         history.append((0.0, index, key))
@@ -250,11 +254,11 @@ async def _run(
 
     for event in events:
         if event.attach:
-            clock.call_at(event.time_s, lambda link=event.link: network.attach(link))
+            clock.call_at(event.time_s, functools.partial(network.attach, event.link))
         else:
             clock.call_at(
                 event.time_s,
-                lambda link=event.link: network.detach(link.module, link.connector),
+                functools.partial(network.detach, event.link.module, event.link.connector),
             )
     tasks = [asyncio.create_task(module_task(i)) for i in range(robot.module_count)]
     await asyncio.sleep(0)  # every task reaches its first wait
@@ -266,15 +270,15 @@ async def _run(
 
 
 def _measure(
-    history: list[tuple[float, int, tuple]],
-    final: dict[int, tuple],
-    reference: dict[int, tuple],
+    history: list[tuple[float, int, GaitKey]],
+    final: dict[int, GaitKey],
+    reference: dict[int, GaitKey],
     settings: ConcurrentSettings,
     counts: dict[str, int],
 ) -> ConcurrentResult:
     end = settings.duration_s
     history = sorted(history, key=lambda h: h[0])
-    current: dict[int, tuple] = {}
+    current: dict[int, GaitKey] = {}
     wrong_since: dict[int, float] = {}
     wrong_intervals: list[tuple[float, float]] = []
     converged: float | None = None

@@ -89,7 +89,7 @@ class GeneralModule(ModuleBase):
         self.clear_buffers()
         self.period = 0
         self._heard: dict[int, tuple[int, Branch, int]] = {}
-        self._view_key: tuple | None = None
+        self._view_key: tuple[object, ...] | None = None
         self.state = ModuleState(UNCONNECTED_ID, 0, None, ROLE_HEAD, signature_of("<-|>"), "H")
 
     def known_modules(self) -> int:

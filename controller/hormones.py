@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from typing import Any
 
 from hormodular.controller.orientation import Orientation
 
@@ -40,7 +41,7 @@ class Hormone:
     orientation: Orientation | None = None
     configuration_id: int | None = None
     limb: int | None = None
-    data: tuple = ()
+    data: tuple[Any, ...] = ()
 
     def to_text(self) -> str:
         """The thesis' data-field string (``"90 180 270"`` for a ping, ``"1 2"`` for a head)."""

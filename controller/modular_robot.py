@@ -12,14 +12,15 @@ import logging
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import cast
 
 from hormodular.controller.errors import ControllerError
 from hormodular.controller.gait_table import FrequencyTable, GaitParameters, GaitTable
 from hormodular.controller.interface import RobotInterface
-from hormodular.controller.network import HormoneNetwork
+from hormodular.controller.network import HormoneNetwork, ProtocolName
 from hormodular.controller.orientation import Orientation
 from hormodular.controller.oscillator import SinusoidalOscillator
-from hormodular.controller.role_table import RoleGaitTable, table_protocol
+from hormodular.controller.role_table import RoleGaitTable, table_protocol, GaitTables
 from hormodular.controller.thesis_module import ModuleState
 from hormodular.robots import Link, Robot
 
@@ -98,15 +99,12 @@ class ModularRobot:
         self,
         robot: Robot,
         interface: RobotInterface,
-        gait_table: GaitTable
-        | Mapping[int, GaitTable]
-        | RoleGaitTable
-        | Mapping[str, RoleGaitTable],
+        gait_table: GaitTables,
         frequency_table: FrequencyTable,
         *,
         t_comm: float = 0.1,
         t_step: float = 0.02,
-        protocol: str | None = None,
+        protocol: ProtocolName | None = None,
         lifetime_periods: int = 1,
         use_imu: bool = False,
     ):
@@ -153,7 +151,7 @@ class ModularRobot:
         self.network.reset()
         self._step = 0
         self._last_change = 0
-        self._snapshot: list[tuple] | None = None
+        self._snapshot: list[tuple[int, int | None, str, str | None]] | None = None
         self._oscillators: list[SinusoidalOscillator | None] = [None] * self.robot.module_count
         self._missing: dict[int, int] = {}
         self.changes: list[StateChange] = []
@@ -250,7 +248,7 @@ class ModularRobot:
         if isinstance(self.gait_table, RoleGaitTable):
             return self.gait_table if self.gait_table.signature == signature else None
         if isinstance(self.gait_table, Mapping) and signature is not None:
-            table = self.gait_table.get(signature)  # type: ignore[call-overload]
+            table = _entry(self.gait_table, signature)
             return table if isinstance(table, RoleGaitTable) else None
         return None
 
@@ -266,8 +264,11 @@ class ModularRobot:
         configuration = state.configuration_id
         if isinstance(self.gait_table, GaitTable):
             table: GaitTable | None = self.gait_table
+        elif isinstance(self.gait_table, Mapping) and configuration is not None:
+            found = _entry(self.gait_table, configuration)
+            table = found if isinstance(found, GaitTable) else None
         else:
-            table = self.gait_table.get(configuration) if configuration is not None else None
+            table = None
         if table is None or state.id not in table:
             return None, None
         if configuration is not None and configuration in self.frequency_table:
@@ -275,3 +276,8 @@ class ModularRobot:
         if len(self.frequency_table.entries) == 1:
             return table.lookup(state.id), next(iter(self.frequency_table.entries.values()))
         return None, None
+
+
+def _entry(tables: Mapping[int, GaitTable] | Mapping[str, RoleGaitTable], key: object) -> object:
+    """``tables[key]`` or None; the key's type tells which kind of mapping was meant."""
+    return cast("Mapping[object, object]", tables).get(key)

@@ -117,7 +117,7 @@ def parse_id_notation(text: str) -> dict[int, tuple[int, int]]:
             "expected four entries in parentheses, e.g. ((L,90), X, (R, 270), X)", source=text
         )
     body = body[1:-1]
-    entries = []
+    entries: list[re.Match[str]] = []
     position = 0
     while position < len(body):
         if body[position] in " ,\t":

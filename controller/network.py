@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
@@ -19,12 +19,14 @@ from hormodular.controller.orientation import Orientation
 from hormodular.controller.thesis_module import ROLE_HEAD, Module, ModuleState
 from hormodular.robots import Link, Robot
 
-PROTOCOLS: tuple[str, ...] = ("thesis", "general")
+#: The hormone protocols: the thesis' (configuration IDs) and the general one (signatures).
+ProtocolName = Literal["thesis", "general"]
+PROTOCOLS: tuple[ProtocolName, ...] = get_args(ProtocolName)
 #: The protocol of every function and command that does not say otherwise (issue 11).
-DEFAULT_PROTOCOL = "general"
+DEFAULT_PROTOCOL: ProtocolName = "general"
 
 
-def _module_factory(protocol: str) -> Callable[..., Any]:
+def _module_factory(protocol: ProtocolName) -> Callable[..., Any]:
     if protocol == "thesis":
         return Module
     if protocol == "general":
@@ -56,7 +58,7 @@ class HormoneNetwork:
         self,
         robot: Robot,
         *,
-        protocol: str = DEFAULT_PROTOCOL,
+        protocol: ProtocolName = DEFAULT_PROTOCOL,
         orientations: Mapping[int, Orientation] | None = None,
         lifetime_periods: int = 1,
         rng: np.random.Generator | None = None,
@@ -158,7 +160,7 @@ class Discovery:
     """
 
     robot: str
-    protocol: str
+    protocol: ProtocolName
     configuration_id: int | None
     periods: int
     modules: list[ModuleRole] = field(default_factory=list)
@@ -208,7 +210,7 @@ def _agreed_configuration(states: list[ModuleState]) -> int | None:
 def discover(
     robot: Robot,
     *,
-    protocol: str = DEFAULT_PROTOCOL,
+    protocol: ProtocolName = DEFAULT_PROTOCOL,
     orientations: Mapping[int, Orientation] | None = None,
     rng: np.random.Generator | None = None,
     max_periods: int | None = None,
@@ -263,7 +265,7 @@ def robot_diameter(robot: Robot) -> int:
     return longest
 
 
-def _comparable(state: Any) -> tuple:
+def _comparable(state: Any) -> tuple[object, ...]:
     return (
         state.topology_id,
         state.id,

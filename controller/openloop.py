@@ -7,18 +7,18 @@ from collections.abc import Mapping, Sequence
 from hormodular.controller.errors import ControllerError
 from hormodular.controller.gait_table import GaitParameters, GaitTable
 from hormodular.controller.interface import RobotInterface
-from hormodular.controller.network import Discovery, discover
+from hormodular.controller.network import Discovery, ProtocolName, discover
 from hormodular.controller.oscillator import Oscillator, SinusoidalOscillator
-from hormodular.controller.role_table import RoleGaitTable, table_protocol
+from hormodular.controller.role_table import RoleGaitTable, table_protocol, GaitTables
 from hormodular.robots import Robot
 
 
 def oscillators_for(
     robot: Robot,
-    gait_table: GaitTable | Mapping[int, GaitTable] | RoleGaitTable | Mapping[str, RoleGaitTable],
+    gait_table: GaitTables,
     frequency_hz: float,
     *,
-    protocol: str | None = None,
+    protocol: ProtocolName | None = None,
 ) -> list[SinusoidalOscillator]:
     """One oscillator per module, from the gait-table row of the module's FINAL ID or role.
 

@@ -69,7 +69,10 @@ class Orientation:
     @property
     def rotation(self) -> np.ndarray:
         """(3, 3) float ``Rx(yaw) @ Ry(pitch) @ Rz(roll)`` (module frame -> world)."""
-        return rotation_x(self.yaw_deg) @ rotation_y(self.pitch_deg) @ rotation_z(self.roll_deg)
+        rotation: np.ndarray = (
+            rotation_x(self.yaw_deg) @ rotation_y(self.pitch_deg) @ rotation_z(self.roll_deg)
+        )
+        return rotation
 
     def to_text(self) -> str:
         """The ping hormone's data field, ``"roll pitch yaw"`` (e.g. ``"90 180 270"``)."""

@@ -93,4 +93,5 @@ class SinusoidalOscillator(Oscillator):
             * np.sin(2.0 * np.pi * self.frequency_hz * t + np.radians(self.phase_deg))
             + self.offset_deg
         )
-        return np.clip(raw, -JOINT_LIMIT_DEG, JOINT_LIMIT_DEG)
+        clipped: np.ndarray = np.clip(raw, -JOINT_LIMIT_DEG, JOINT_LIMIT_DEG)
+        return clipped

@@ -15,11 +15,15 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING, TypeAlias
 
 from hormodular.controller.errors import GaitTableError
 from hormodular.controller.gait_table import GaitParameters, GaitTable, format_number
 from hormodular.fileio import write_text_atomic
 from hormodular.robots import Robot
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
 
 
 @dataclass
@@ -147,6 +151,13 @@ class RoleGaitTable:
         )
 
 
+#: Every gait table a controller takes: a thesis table, configuration ID -> table, a role
+#: table, or signature -> role table (a role library).
+GaitTables: TypeAlias = (
+    GaitTable | Mapping[int, GaitTable] | RoleGaitTable | Mapping[str, RoleGaitTable]
+)
+
+
 def load_role_gait_table(path: str | os.PathLike[str]) -> RoleGaitTable:
     """Read a role table file.
 
@@ -186,7 +197,7 @@ def load_role_tables(paths: Iterable[str | os.PathLike[str]]) -> dict[str, RoleG
     return tables
 
 
-def table_protocol(gait_table: object) -> str:
+def table_protocol(gait_table: GaitTables) -> ProtocolName:
     """The protocol a gait table is keyed for: ``"thesis"`` or ``"general"``.
 
     A :class:`GaitTable`, or a mapping with ``GaitTable`` values (configuration ID ->

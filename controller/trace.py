@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from hormodular.controller.hormones import Hormone, HormoneKind
-from hormodular.controller.network import DEFAULT_PROTOCOL, HormoneNetwork
+from hormodular.controller.network import DEFAULT_PROTOCOL, HormoneNetwork, ProtocolName
 from hormodular.robots import CONNECTOR_NAMES, Robot
 
 
@@ -42,7 +42,7 @@ def _describe(hormone: Hormone) -> str:
 
 
 def trace_discovery(
-    robot: Robot, periods: int, *, protocol: str = DEFAULT_PROTOCOL
+    robot: Robot, periods: int, *, protocol: ProtocolName = DEFAULT_PROTOCOL
 ) -> list[PeriodTrace]:
     """Run ``periods`` communication periods and record each module's hormones and state.
 
@@ -92,7 +92,7 @@ def format_trace(trace: list[PeriodTrace], *, t_comm: float = 0.1) -> str:
     period, or its state changed (steady repetition is left out).
     """
     lines = []
-    seen: dict[int, tuple] = {}
+    seen: dict[int, tuple[object, ...]] = {}
     pings = any(e.pings_received for period in trace for e in period.events)  # thesis only
     for period in trace:
         lines.append(f"period {period.period} (t = {period.period * t_comm:.1f} s)")

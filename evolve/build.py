@@ -11,10 +11,11 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
+from typing import Any
 
 from hormodular.build import Artifact
 
-TINY_RUN = {
+TINY_RUN: dict[str, Any] = {
     "robot": "MultiDof-7-tripod",
     "optimizer": "de",
     "population": 4,

@@ -16,7 +16,7 @@ from hormodular.evolve.fitness import ENGINES
 from hormodular.modules import module_exists
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``evolve`` command group."""
     parser = subparsers.add_parser("evolve", help="learn gaits with DE or CMA-ES")
     commands = parser.add_subparsers(dest="evolve_command", metavar="COMMAND")

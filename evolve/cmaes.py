@@ -81,7 +81,8 @@ class CMAES(Optimizer):
     @property
     def mean(self) -> np.ndarray:
         """Current distribution mean in gene space ``(dim,)`` (clipped into the box)."""
-        return np.clip(np.asarray(self._es.mean, dtype=float), GENE_LOW, GENE_HIGH)
+        mean: np.ndarray = np.clip(np.asarray(self._es.mean, dtype=float), GENE_LOW, GENE_HIGH)
+        return mean
 
     @property
     def sigma(self) -> float:
@@ -93,7 +94,8 @@ class CMAES(Optimizer):
         if self._pending is None:
             self._pending = [np.asarray(x, dtype=float) for x in self._es.ask()]
         # BoundTransform output is feasible; clip only guards against float round-off
-        return np.clip(np.array(self._pending), GENE_LOW, GENE_HIGH)
+        candidates: np.ndarray = np.clip(np.array(self._pending), GENE_LOW, GENE_HIGH)
+        return candidates
 
     def tell(self, fitness: np.ndarray | list[float]) -> None:
         """Update the distribution with the fitness of the pending batch."""

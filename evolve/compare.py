@@ -70,7 +70,7 @@ def _run_ours(spec: RunSpec, executor: Executor, fitness: FitnessFunction) -> li
 
 
 def _run_scipy(spec: RunSpec, executor: Executor, fitness: FitnessFunction) -> list[float | None]:
-    from scipy.optimize import differential_evolution
+    from scipy.optimize import Bounds, differential_evolution
 
     genome = GaitGenome.for_robot(spec.load_robot(), spec.resolved_bounds)
     curve: list[float | None] = []
@@ -86,7 +86,7 @@ def _run_scipy(spec: RunSpec, executor: Executor, fitness: FitnessFunction) -> l
     rng = np.random.default_rng(spec.seed)
     differential_evolution(
         _ScipyCost(genome, spec, fitness),
-        [(-1.0, 1.0)] * genome.dim,
+        Bounds(-np.ones(genome.dim), np.ones(genome.dim)),
         strategy="rand1bin",
         maxiter=spec.generations - 1,  # the initial population is the first generation
         mutation=spec.de_f,

@@ -35,7 +35,8 @@ def reflect_into_bounds(
     """
     width = high - low
     shifted = np.mod(np.asarray(x, dtype=float) - low, 2.0 * width)
-    return low + np.where(shifted > width, 2.0 * width - shifted, shifted)
+    reflected: np.ndarray = low + np.where(shifted > width, 2.0 * width - shifted, shifted)
+    return reflected
 
 
 class DifferentialEvolution(Optimizer):

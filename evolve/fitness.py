@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 from hormodular.errors import HormodularError
 
 if TYPE_CHECKING:
+    from hormodular.cad import Servo
     from hormodular.controller import GaitTable
     from hormodular.robots import Robot
     from hormodular.sim import Episode
@@ -46,7 +47,7 @@ class EvaluationTask:
 
 
 @functools.lru_cache(maxsize=16)
-def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> object:
+def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> Servo:
     """The ``hormodular.cad.Servo`` of a run: a built-in name or a servo file, and its board.
 
     ``pcb`` (a built-in board name or a board file) replaces the servo's ``default_pcb``,

@@ -23,6 +23,11 @@ it by role (``role_table_from_gait_table``; evolve writes both files). Modules t
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
@@ -120,7 +125,7 @@ class GaitGenome:
 
     @classmethod
     def for_robot(
-        cls, robot: Robot, bounds: GaitBounds | None = None, *, protocol: str = "thesis"
+        cls, robot: Robot, bounds: GaitBounds | None = None, *, protocol: ProtocolName = "thesis"
     ) -> GaitGenome:
         """Genome of ``robot`` keyed by the final IDs its modules discover (``protocol``).
 
@@ -150,7 +155,8 @@ class GaitGenome:
             raise EvolveError(f"expected {self.dim} genes, got {values.size}", field="genome")
         if not np.all(np.isfinite(values)):
             raise EvolveError("genes must be finite", field="genome")
-        return np.clip(values, -1.0, 1.0)
+        clipped: np.ndarray = np.clip(values, -1.0, 1.0)
+        return clipped
 
     def decode_parameters(
         self, genes: Sequence[float] | np.ndarray

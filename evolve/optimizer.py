@@ -104,7 +104,7 @@ def fitness_from_json(values: list[float | None]) -> np.ndarray:
 
 def rng_state_to_json(rng: np.random.Generator) -> dict[str, Any]:
     """The bit generator state of ``rng`` (plain ints and strings, JSON-able)."""
-    return rng.bit_generator.state
+    return dict(rng.bit_generator.state)
 
 
 def rng_from_json(state: dict[str, Any]) -> np.random.Generator:

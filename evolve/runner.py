@@ -122,7 +122,7 @@ class RunSpec:
             from hormodular.cad import layout_for, load_pcb
 
             servo = load_run_servo(self.servo, self.pcb)
-            layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
+            layout_for(servo, load_pcb(servo.default_pcb))
 
     def load_robot(self) -> Robot:
         """Load the robot; an unknown name or bad file becomes an EvolveError on ``robot``."""

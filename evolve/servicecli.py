@@ -10,6 +10,7 @@ import argparse
 import ipaddress
 import logging
 import sys
+from typing import Any
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -17,7 +18,7 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
 
 
-def register_service(subparsers: argparse._SubParsersAction) -> None:
+def register_service(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``serve`` to the ``evolve`` command group's sub-parsers."""
     parser = subparsers.add_parser(
         "serve",
@@ -97,7 +98,7 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
         raise ServiceError("only meaningful with --executor ray", field="--ray-address")
     db_url = args.db or default_database_url()
     normalise_database_url(db_url)
-    extra = {}
+    extra: dict[str, Any] = {}
     if args.max_budget is not None:
         if args.max_budget <= 0:
             raise ServiceError("must be positive", field="--max-budget")

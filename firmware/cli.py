@@ -11,7 +11,7 @@ from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options, check_role_tables
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``firmware`` and ``robot`` command groups."""
     firmware = subparsers.add_parser("firmware", help="build and emulate the board firmware")
     commands = firmware.add_subparsers(dest="firmware_command", metavar="COMMAND")

@@ -12,7 +12,7 @@ from hormodular.build import Artifact, available_stages, run_stage
 from hormodular.errors import HormodularError
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``build`` to the command line."""
     parser = subparsers.add_parser("build", help="regenerate every artifact from source")
     parser.add_argument("--out", type=Path, default=Path("build"), help="output folder")

@@ -17,6 +17,7 @@ import os
 import sys
 import warnings
 from collections.abc import Iterator, Sequence
+from typing import Any, NoReturn, TextIO
 
 from hormodular import __version__
 from hormodular.errors import HormodularError
@@ -50,11 +51,13 @@ class _Parser(argparse.ArgumentParser):
     top-level parser, which prints the top-level usage and no suggestion).
     """
 
-    def error(self, message: str) -> None:  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.print_usage(sys.stderr)
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
 
-    def parse_known_args(self, args=None, namespace=None):  # type: ignore[no-untyped-def]
+    def parse_known_args(  # type: ignore[override]  # one signature for typeshed's overloads
+        self, args: Sequence[str] | None = None, namespace: Any = None
+    ) -> tuple[Any, list[str]]:
         namespace, extras = super().parse_known_args(args, namespace)
         if extras and not self._subparsers:
             self.error(self._unrecognized(extras))
@@ -89,7 +92,14 @@ def _one_line_warnings() -> Iterator[None]:
     """Show warnings as ``hormodular: warning: ...``: no source path, no code line."""
     previous = warnings.showwarning
 
-    def show(message, category, filename, lineno, file=None, line=None) -> None:
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
         ours = category.__module__.startswith("hormodular")
         text = str(message) if ours else f"{category.__name__}: {message}"
         print(f"hormodular: warning: {text}", file=file or sys.stderr)

@@ -11,7 +11,7 @@ from pathlib import Path
 from hormodular import argtypes
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``pcb`` command group."""
     parser = subparsers.add_parser("pcb", help="the SkyMegaSMD-style control board (KiCad 9)")
     commands = parser.add_subparsers(dest="pcb_command", metavar="COMMAND")

@@ -10,7 +10,7 @@ import sys
 log = logging.getLogger("hormodular.robots")
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``robots`` to the command line."""
     parser = subparsers.add_parser(
         "robots",
@@ -42,13 +42,13 @@ def run(args: argparse.Namespace) -> int:
         else:
             sys.stdout.write(robot_to_yaml(robot))
         return 0
-    rows = [
+    rows: list[dict[str, str | int]] = [
         {"name": name, "modules": load_robot(name).module_count} for name in bundled_robot_names()
     ]
     if args.json:
         print(json.dumps(rows))
         return 0
-    width = max(len(row["name"]) for row in rows)
+    width = max(len(str(row["name"])) for row in rows)
     print(f"{'robot':<{width}}  modules")
     for row in rows:
         print(f"{row['name']:<{width}}  {row['modules']:>7}")

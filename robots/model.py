@@ -101,11 +101,12 @@ class ModuleSpec:
     @property
     def rotation(self) -> np.ndarray:
         """(3, 3) float rotation ``Rx(yaw) @ Ry(pitch) @ Rz(roll)`` (module frame -> world)."""
-        return (
+        rotation: np.ndarray = (
             _quarter_turn_matrix("x", self.yaw_deg)
             @ _quarter_turn_matrix("y", self.pitch_deg)
             @ _quarter_turn_matrix("z", self.roll_deg)
         )
+        return rotation
 
     @property
     def orientation_deg(self) -> tuple[float, float, float]:

@@ -157,8 +157,9 @@ def robot_to_yaml(robot: Robot) -> str:
     }
     header = "# hormodular robot description (format: docs/robots.md)\n"
     options: dict[str, Any] = {"sort_keys": False, "width": 120, "allow_unicode": True}
-    return (
+    text: str = (
         header
         + yaml.safe_dump(head, default_flow_style=False, **options)
         + yaml.safe_dump(body, default_flow_style=None, **options)
     )
+    return text

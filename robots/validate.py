@@ -144,13 +144,15 @@ def build_robot(
     partner: dict[tuple[int, int], tuple[int, int]] = {}
     written_at: dict[tuple[int, int], str] = {}
     kept: list[Link] = []
-    for raw in links:
-        module = _integer(raw.module, source=source, field=f"{raw.where}.module")
-        remote = _integer(raw.remote_module, source=source, field=f"{raw.where}.remote_module")
-        where = raw.where
-        connector = _connector(raw.connector, source=source, field=f"{where}.connector")
+    for link_raw in links:
+        module = _integer(link_raw.module, source=source, field=f"{link_raw.where}.module")
+        remote = _integer(
+            link_raw.remote_module, source=source, field=f"{link_raw.where}.remote_module"
+        )
+        where = link_raw.where
+        connector = _connector(link_raw.connector, source=source, field=f"{where}.connector")
         remote_connector = _connector(
-            raw.remote_connector, source=source, field=f"{where}.remote_connector"
+            link_raw.remote_connector, source=source, field=f"{where}.remote_connector"
         )
         for index, role in ((module, "module"), (remote, "remote_module")):
             if index not in specs:

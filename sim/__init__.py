@@ -12,7 +12,55 @@ mujoco, pymunk or scipy until a simulator is made).
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the names as the type checker sees them (loaded lazily at run time)
+    from hormodular.sim.assembly import Assembly as Assembly
+    from hormodular.sim.assembly import assemble as assemble
+    from hormodular.sim.bullet import (
+        SimulatedRobot as SimulatedRobot,
+    )
+    from hormodular.sim.episode import ENGINES as ENGINES
+    from hormodular.sim.episode import Episode as Episode
+    from hormodular.sim.episode import evaluate_gait as evaluate_gait
+    from hormodular.sim.episode import simulated_robot as simulated_robot
+    from hormodular.sim.errors import (
+        SimError as SimError,
+    )
+    from hormodular.sim.gaits import default_gait as default_gait
+    from hormodular.sim.gaits import wave_gait as wave_gait
+    from hormodular.sim.geometry import ModuleGeometry as ModuleGeometry
+    from hormodular.sim.geometry import geometry_for as geometry_for
+    from hormodular.sim.inertia import (
+        Inertial as Inertial,
+    )
+    from hormodular.sim.mjcf import (
+        build_mjcf as build_mjcf,
+    )
+    from hormodular.sim.mujoco_engine import (
+        MujocoRobot as MujocoRobot,
+    )
+    from hormodular.sim.perturb import PerturbationModel as PerturbationModel
+    from hormodular.sim.perturb import PerturbedInterface as PerturbedInterface
+    from hormodular.sim.perturb import World as World
+    from hormodular.sim.planar import (
+        PlanarRobot as PlanarRobot,
+    )
+    from hormodular.sim.robustness import (
+        robustness_report as robustness_report,
+    )
+    from hormodular.sim.servo_model import (
+        ServoModel as ServoModel,
+    )
+    from hormodular.sim.settings import (
+        SimSettings as SimSettings,
+    )
+    from hormodular.sim.urdf import (
+        build_urdf as build_urdf,
+    )
+    from hormodular.sim.validate import (
+        urdf_problems as urdf_problems,
+    )
 
 _EXPORTS = {
     "Assembly": "hormodular.sim.assembly",

@@ -11,11 +11,15 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hormodular.sim.errors import SimError
 from hormodular.sim.geometry import HALVES, ModuleGeometry
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
 
 #: A rigid body of the assembly: (module index, "lower" | "upper").
 BodyKey = tuple[int, str]
@@ -97,7 +101,7 @@ class Assembly:
         return np.concatenate(points)
 
 
-def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
+def assemble(robot: Robot, geometry: ModuleGeometry) -> Assembly:
     """Place ``robot`` (a ``hormodular.robots.Robot``) built from ``geometry`` modules.
 
     The tree is rooted at the lower half of the most central module; the world frame
@@ -173,7 +177,7 @@ def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
     return Assembly(name, geometry, placed, tuple(joints), root)
 
 
-def _central_module(robot: object, indices: list[int]) -> int:
+def _central_module(robot: Robot, indices: list[int]) -> int:
     """The module with the fewest links to the farthest module (lowest index on ties).
 
     Rooting the tree there halves the depth of a snake: PyBullet's contact Jacobians

@@ -11,9 +11,14 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from hormodular.sim.gaits import default_gait
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import ServoChoice
 
 #: Reference gaits of the fidelity check besides the robot's benchmark gait (the thesis
 #: gait, see :func:`bench_oscillators`; a 40/0/90 wave for robots without one):
@@ -33,7 +38,7 @@ FIDELITY_TIME_S = 10.0
 FIDELITY_SEEDS: tuple[int, ...] = (1, 2, 3)
 
 
-def bench_oscillators(robot: object) -> list[object]:
+def bench_oscillators(robot: Robot) -> list[object]:
     """The open-loop gait a benchmark drives: the thesis gait, else a 60/0/120 wave."""
     from hormodular.controller import oscillators_for
     from hormodular.sim.gaits import wave_oscillators
@@ -72,10 +77,10 @@ def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float]:
 
 
 def bench_bullet(
-    robot: object,
+    robot: Robot,
     *,
     time_s: float = 30.0,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
 ) -> dict[str, object]:
     """Bare / oscillators / controller wall times and the fidelity check (``sim bench``)."""
@@ -83,11 +88,11 @@ def bench_bullet(
 
 
 def bench_engine(
-    robot: object,
+    robot: Robot,
     *,
     engine: str = "bullet",
     time_s: float = 30.0,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
 ) -> dict[str, object]:
     """``sim bench`` of a 3-D engine (``"bullet"`` or ``"mujoco"``), one schema for both.
@@ -136,12 +141,12 @@ def bench_engine(
 
 
 def _bench_one(
-    robot: object,
+    robot: Robot,
     engine: str,
     settings: SimSettings,
     *,
     time_s: float,
-    servo: object,
+    servo: ServoChoice,
     only: bool = False,
     repeats: int = 1,
 ) -> dict[str, object]:
@@ -215,7 +220,7 @@ def _bench_one(
 
 
 def mujoco_timers(
-    robot: object, *, servo: object = "futaba3003s", time_s: float = 5.0
+    robot: Robot, *, servo: ServoChoice = "futaba3003s", time_s: float = 5.0
 ) -> dict[str, float]:
     """Microseconds per step in each stage of MuJoCo's pipeline, replaying the gait.
 
@@ -334,9 +339,9 @@ def box_chain_floor(
 
 
 def fidelity_check(
-    robot: object,
+    robot: Robot,
     *,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     time_s: float = FIDELITY_TIME_S,
     engine: str = "bullet",
 ) -> list[dict[str, object]]:
@@ -388,7 +393,7 @@ def fidelity_check(
 
 
 def bench_planar(
-    robot: object, *, time_s: float = 30.0, servo: object = "futaba3003s"
+    robot: Robot, *, time_s: float = 30.0, servo: ServoChoice = "futaba3003s"
 ) -> dict[str, object]:
     """The same gait on the planar and the PyBullet engine, side by side.
 

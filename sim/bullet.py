@@ -22,6 +22,7 @@ import tempfile
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -32,6 +33,10 @@ from hormodular.sim.perturb import World
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
 from hormodular.sim.urdf import urdf_text, write_meshes
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import PcbChoice, ServoChoice
 
 _URDF_CACHE: dict[str, Path] = {}
 _LIBC = ctypes.CDLL(None)
@@ -151,11 +156,11 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
 
     def __init__(
         self,
-        robot: object,
+        robot: Robot,
         *,
-        servo: object = "futaba3003s",
+        servo: ServoChoice = "futaba3003s",
         settings: SimSettings | None = None,
-        pcb: object | None = None,
+        pcb: PcbChoice | None = None,
         with_visuals: bool = False,
         world: World | None = None,
     ):

@@ -14,7 +14,7 @@ from hormodular.sim.episode import ENGINES as ENGINE_NAMES
 log = logging.getLogger("hormodular.sim")
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``urdf``, ``mjcf`` and ``sim`` command groups."""
     urdf = subparsers.add_parser("urdf", help="simulation models (URDF) from the CAD modules")
     urdf_sub = urdf.add_subparsers(dest="urdf_command", metavar="COMMAND", required=True)

@@ -8,6 +8,14 @@ repeated evaluations reuse the loaded and settled world.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import ServoChoice
+
 import logging
 import math
 import time
@@ -66,10 +74,10 @@ class Episode:
 
 
 def simulated_robot(
-    robot: object,
+    robot: Robot,
     *,
     engine: str = "bullet",
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     settings: SimSettings | None = None,
     with_visuals: bool = False,
     world: World | None = None,
@@ -96,10 +104,10 @@ def simulated_robot(
 
 
 def cached_simulated_robot(
-    robot: object,
+    robot: Robot,
     *,
     engine: str,
-    servo: object,
+    servo: ServoChoice,
     settings: SimSettings | None,
     world: World | None = None,
 ):
@@ -116,16 +124,16 @@ def cached_simulated_robot(
 
 
 def evaluate_gait(
-    robot: object,
-    gait_table: object,
+    robot: Robot,
+    gait_table: GaitTables,
     frequency_hz: float,
     *,
     time_s: float = 30.0,
     engine: str = "bullet",
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     controller: str = "open-loop",
     settings: SimSettings | None = None,
-    protocol: str = "general",
+    protocol: ProtocolName = "general",
     record_fps: float | None = None,
     world: World | None = None,
 ) -> Episode:
@@ -186,12 +194,12 @@ def evaluate_gait(
 
 
 def evaluate_oscillators(
-    robot: object,
+    robot: Robot,
     oscillators: Sequence[object],
     *,
     time_s: float = 30.0,
     engine: str = "bullet",
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     settings: SimSettings | None = None,
     record_fps: float | None = None,
     world: World | None = None,

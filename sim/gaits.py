@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from hormodular.sim.errors import SimError
 
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
 
-def wave_gait(robot: object, amplitude_deg: float, offset_deg: float, phase_step_deg: float):
+
+def wave_gait(robot: Robot, amplitude_deg: float, offset_deg: float, phase_step_deg: float):
     """A travelling wave: module ``i`` gets ``(A, O, i * Δφ)``, keyed by its final ID.
 
     Final IDs of the thesis protocol; ``role_table_from_gait_table`` re-keys the table for
@@ -31,7 +36,7 @@ def wave_gait(robot: object, amplitude_deg: float, offset_deg: float, phase_step
 
 
 def wave_oscillators(
-    robot: object,
+    robot: Robot,
     amplitude_deg: float,
     offset_deg: float,
     phase_step_deg: float,
@@ -63,7 +68,7 @@ def parse_wave(text: str):
     return a, o, phi
 
 
-def default_gait(robot: object):
+def default_gait(robot: Robot):
     """The thesis' evolved gait and frequency for its three configurations, else a wave.
 
     Returns ``(description, gait table, frequency_hz)``; robots other than the thesis

@@ -7,11 +7,23 @@ connector, +Z up). Everything here is the same frame in metres.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
 from hormodular.sim.inertia import Inertial
+
+if TYPE_CHECKING:
+    import trimesh
+
+    from hormodular.cad import Pcb, REPYModule, Servo
+
+#: A servo as the simulators take it: a ``hormodular.cad.Servo`` or a built-in name.
+ServoChoice: TypeAlias = "Servo | str"
+#: A control board: a ``hormodular.cad.Pcb`` or a built-in name or board file.
+PcbChoice: TypeAlias = "Pcb | str"
 
 MM = 1e-3
 HALVES = ("lower", "upper")
@@ -40,8 +52,8 @@ class Half:
 
     name: str
     inertial: Inertial
-    visual: object
-    collision: tuple[object, ...]
+    visual: trimesh.Trimesh
+    collision: tuple[trimesh.Trimesh, ...]
 
 
 @dataclass(frozen=True)
@@ -75,23 +87,23 @@ class ModuleGeometry:
         return self.lower if name == "lower" else self.upper
 
 
-def module_geometry_from_cad(module: object, servo: object) -> ModuleGeometry:
+def module_geometry_from_cad(module: REPYModule, servo: Servo) -> ModuleGeometry:
     """Convert a ``hormodular.cad.REPYModule`` to SI units with its mass properties.
 
     Mass properties are the CAD's own (``link_inertials``: printed halves at the PLA
     density and print fill the BOM uses, the servo as a uniform body of its catalogue
     mass on the lower half), so simulator, BOM and drawings agree.
     """
-    lower_mesh = _to_metres(module.lower_mesh())  # type: ignore[attr-defined]
-    upper_mesh = _to_metres(module.upper_mesh())  # type: ignore[attr-defined]
-    collisions = module.collision_meshes()  # type: ignore[attr-defined]
+    lower_mesh = _to_metres(module.lower_mesh())
+    upper_mesh = _to_metres(module.upper_mesh())
+    collisions = module.collision_meshes()
     inertials = {
         link: Inertial(
             mass_kg=float(value.mass_kg),
             com_m=np.asarray(value.com_m, float),
             inertia_kg_m2=np.asarray(value.inertia_kg_m2, float),
         )
-        for link, value in module.link_inertials().items()  # type: ignore[attr-defined]
+        for link, value in module.link_inertials().items()
     }
     lower_inertial, upper_inertial = inertials["lower"], inertials["upper"]
     connectors = {
@@ -101,10 +113,10 @@ def module_geometry_from_cad(module: object, servo: object) -> ModuleGeometry:
             normal=_unit(frame.normal),
             up=_unit(frame.up),
         )
-        for index, frame in module.connector_frames().items()  # type: ignore[attr-defined]
+        for index, frame in module.connector_frames().items()
     }
     return ModuleGeometry(
-        servo_name=str(servo.name),  # type: ignore[attr-defined]
+        servo_name=str(servo.name),
         lower=Half(
             "lower",
             lower_inertial,
@@ -117,20 +129,20 @@ def module_geometry_from_cad(module: object, servo: object) -> ModuleGeometry:
             upper_mesh,
             tuple(_to_metres(m) for m in collisions["upper"]),
         ),
-        hinge_origin_m=np.asarray(module.hinge_origin_mm, float) * MM,  # type: ignore[attr-defined]
-        hinge_axis=_unit(module.hinge_axis),  # type: ignore[attr-defined]
+        hinge_origin_m=np.asarray(module.hinge_origin_mm, float) * MM,
+        hinge_axis=_unit(module.hinge_axis),
         connectors=connectors,
-        cross_section_m=float(module.cross_section_mm) * MM,  # type: ignore[attr-defined]
-        length_m=float(module.length_mm) * MM,  # type: ignore[attr-defined]
-        stall_torque_nm=float(servo.stall_torque_nm),  # type: ignore[attr-defined]
-        no_load_speed_rad_s=float(servo.no_load_speed_rad_s),  # type: ignore[attr-defined]
+        cross_section_m=float(module.cross_section_mm) * MM,
+        length_m=float(module.length_mm) * MM,
+        stall_torque_nm=float(servo.stall_torque_nm),
+        no_load_speed_rad_s=float(servo.no_load_speed_rad_s),
     )
 
 
 _CACHE: dict[str, ModuleGeometry] = {}
 
 
-def geometry_for(servo: object, *, pcb: object | None = None) -> ModuleGeometry:
+def geometry_for(servo: ServoChoice, *, pcb: PcbChoice | None = None) -> ModuleGeometry:
     """The module geometry around ``servo`` (a ``hormodular.cad.Servo`` or a built-in name).
 
     Computed once per process per (servo, board): the CAD and mass properties take a
@@ -141,7 +153,7 @@ def geometry_for(servo: object, *, pcb: object | None = None) -> ModuleGeometry:
     if isinstance(servo, str):
         servo = load_servo(servo)
     if pcb is None:
-        pcb = load_pcb(servo.default_pcb)  # type: ignore[attr-defined]
+        pcb = load_pcb(servo.default_pcb)
     elif isinstance(pcb, str):
         pcb = load_pcb(pcb)
     key = repr((servo, pcb))
@@ -150,12 +162,12 @@ def geometry_for(servo: object, *, pcb: object | None = None) -> ModuleGeometry:
     return _CACHE[key]
 
 
-def _to_metres(mesh: object) -> object:
-    copy = mesh.copy()  # type: ignore[attr-defined]
+def _to_metres(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+    copy = mesh.copy()
     copy.apply_scale(MM)
     return copy
 
 
-def _unit(vector: object) -> np.ndarray:
+def _unit(vector: Sequence[float] | np.ndarray) -> np.ndarray:
     v = np.asarray(vector, float)
     return v / np.linalg.norm(v)

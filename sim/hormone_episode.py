@@ -11,19 +11,25 @@ orientations from the robot file or read from the simulated IMU (``sim/imu.py``)
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
-from hormodular.controller.network import DEFAULT_PROTOCOL, PROTOCOLS
+from hormodular.controller.network import DEFAULT_PROTOCOL, PROTOCOLS, ProtocolName
 from hormodular.sim.episode import Episode, _check_time, _episode, simulated_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.settings import SimSettings
 
+if TYPE_CHECKING:
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import ServoChoice
+
 
 def hormone_tables(
-    robot: object,
-    gait_table: object | None,
+    robot: Robot,
+    gait_table: GaitTables | None,
     frequency_hz: float,
     *,
-    protocol: str = DEFAULT_PROTOCOL,
+    protocol: ProtocolName = DEFAULT_PROTOCOL,
     role_tables: Mapping[str, object] | None = None,
 ) -> tuple[object, object]:
     """``(gait tables, frequency table)`` for ``ModularRobot`` under ``protocol``.
@@ -63,16 +69,16 @@ def hormone_tables(
 
 
 def evaluate_hormone(
-    robot: object,
-    gait_table: object | None,
+    robot: Robot,
+    gait_table: GaitTables | None,
     frequency_hz: float,
     *,
-    protocol: str = DEFAULT_PROTOCOL,
+    protocol: ProtocolName = DEFAULT_PROTOCOL,
     imu_noise_deg: float | None = None,
     imu_seed: int = 0,
     role_tables: Mapping[str, object] | None = None,
     time_s: float = 30.0,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     settings: SimSettings | None = None,
     engine: str = "bullet",
     record_fps: float | None = None,

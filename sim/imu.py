@@ -19,12 +19,16 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from hormodular.sim.bullet import SimulatedRobot
 from hormodular.sim.errors import SimError
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
 
 #: Rigid body of a module the IMU sits on.
 IMU_HALVES = ("lower", "upper")
@@ -160,7 +164,7 @@ class ImuSimulatedRobot(SimulatedRobot):
 
     def __init__(
         self,
-        robot: object,
+        robot: Robot,
         *,
         imu_noise_deg: float = 0.0,
         imu_seed: int | None = 0,

@@ -8,6 +8,12 @@ signature) of the robot file's exact orientations.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.robots import Robot
+
 import argparse
 import json
 import logging
@@ -63,7 +69,9 @@ def discovery_success(
     return counts
 
 
-def _same_ids(robot: object, readings: list[tuple[float, float, float]], protocol: str) -> bool:
+def _same_ids(
+    robot: Robot, readings: list[tuple[float, float, float]], protocol: ProtocolName
+) -> bool:
     tables = bundled_role_library() if protocol == "general" else bundled_gait_tables()
     reference = discover(robot, protocol=protocol)  # type: ignore[arg-type]
     try:

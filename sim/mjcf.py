@@ -32,6 +32,7 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -45,6 +46,10 @@ from hormodular.sim.merging import hidden_pairs, merging_is_exact
 from hormodular.sim.urdf import link_groups, link_name
 from hormodular.sim.urdf import num_text as _num
 from hormodular.sim.urdf import vector_text as _vec
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import PcbChoice, ServoChoice
 
 MESH_FOLDER = "meshes"
 #: Name of the free joint of the root body.
@@ -327,7 +332,9 @@ def write_mjcf(assembly: Assembly, out_dir: Path, physics: MjcfPhysics | None = 
     )
 
 
-def build_mjcf(robot: object, servo: object, out_dir: Path, *, pcb: object | None = None) -> Path:
+def build_mjcf(
+    robot: Robot, servo: ServoChoice, out_dir: Path, *, pcb: PcbChoice | None = None
+) -> Path:
     """Build the MJCF of ``robot`` made of REPY modules around ``servo`` into ``out_dir``.
 
     Args:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,6 +30,10 @@ from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import PcbChoice, ServoChoice
 
 
 def import_mujoco():
@@ -61,11 +66,11 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
 
     def __init__(
         self,
-        robot: object,
+        robot: Robot,
         *,
-        servo: object = "futaba3003s",
+        servo: ServoChoice = "futaba3003s",
         settings: SimSettings | None = None,
-        pcb: object | None = None,
+        pcb: PcbChoice | None = None,
         with_visuals: bool = False,
     ):
         mujoco = import_mujoco()

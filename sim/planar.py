@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,10 @@ from hormodular.sim.errors import SimError
 from hormodular.sim.inertia import combine
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import PcbChoice, ServoChoice
 
 _GRAVITY = 9.81
 _PARALLEL_TOLERANCE = 1e-6
@@ -69,11 +74,11 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
 
     def __init__(
         self,
-        robot: object,
+        robot: Robot,
         *,
-        servo: object = "futaba3003s",
+        servo: ServoChoice = "futaba3003s",
         settings: SimSettings | None = None,
-        pcb: object | None = None,
+        pcb: PcbChoice | None = None,
         with_visuals: bool = False,
     ):
         del with_visuals  # the side view is drawn from the collision hulls

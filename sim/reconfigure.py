@@ -25,6 +25,12 @@ new robot gives.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.sim.geometry import ServoChoice
+
 import itertools
 import logging
 import math
@@ -218,7 +224,7 @@ class ScenarioRun:
     """The outcome of :func:`run_scenario`."""
 
     scenario: str
-    protocol: str
+    protocol: ProtocolName
     sim_time_s: float
     wall_s: float
     phases: list[PhaseReport]
@@ -254,11 +260,11 @@ class ScenarioRun:
 def run_scenario(
     scenario: Scenario,
     *,
-    protocol: str | None = None,
+    protocol: ProtocolName | None = None,
     imu_noise_deg: float | None = None,
     seed: int = 0,
     settings: SimSettings | None = None,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     time_s: float | None = None,
 ) -> ScenarioRun:
     """Simulate ``scenario``: the robot walks, modules join and leave, the gait follows.

@@ -23,7 +23,7 @@ from hormodular.controller.cli import add_protocol_options, check_role_tables
 log = logging.getLogger("hormodular.sim")
 
 
-def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
+def register_beyond(sim_subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``sim reconfigure`` and the ``--protocol``/``--imu-noise`` options of ``sim run``."""
     choices = sim_subparsers.choices
     if "reconfigure" in choices:

@@ -4,10 +4,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hormodular.sim.errors import SimError
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.assembly import Assembly
+    from hormodular.sim.geometry import ModuleGeometry, PcbChoice, ServoChoice
+    from hormodular.sim.servo_model import ServoModel
+    from hormodular.sim.settings import SimSettings
 
 #: A centre of mass this far from the start (m) means the physics exploded.
 _FLUNG_AWAY_M = 100.0
@@ -31,15 +39,33 @@ class SteppedEpisode:
 
     _dt: float
     _steps: int
+    robot: Robot
+    settings: SimSettings
+    assembly: Assembly
+    servo: ServoModel
+    joint_count: int
 
-    def _set_up(self, robot: object, servo: object, settings: object, pcb: object) -> object:
+    if TYPE_CHECKING:  # what the engine provides (see above)
+
+        def _step(self, count: int) -> None: ...
+        def centre_of_mass(self) -> np.ndarray: ...
+        def _measured_rad(self) -> list[float]: ...
+        def _apply_targets(self, targets_rad: Sequence[float]) -> None: ...
+
+    def _set_up(
+        self,
+        robot: Robot,
+        servo: ServoChoice,
+        settings: SimSettings | None,
+        pcb: PcbChoice | None,
+    ) -> ModuleGeometry:
         """Settings, robot, assembly, joint count and servo model; the module geometry."""
         from hormodular.sim.assembly import assemble
         from hormodular.sim.geometry import geometry_for
         from hormodular.sim.servo_model import ServoModel
         from hormodular.sim.settings import SimSettings
 
-        self.settings = (settings or SimSettings()).validated()  # type: ignore[attr-defined]
+        self.settings = (settings or SimSettings()).validated()
         self.robot = robot
         self.assembly = assemble(robot, geometry_for(servo, pcb=pcb))
         self.joint_count = len(self.assembly.modules)
@@ -53,31 +79,31 @@ class SteppedEpisode:
         if len(angles_deg) != self.joint_count:
             raise SimError(
                 f"expected {self.joint_count} joint angles, got {len(angles_deg)}",
-                source=str(self.assembly.name),  # type: ignore[attr-defined]
+                source=str(self.assembly.name),
             )
         targets = [math.radians(max(-90.0, min(90.0, float(a)))) for a in angles_deg]
         if self.servo.deadband_rad > 0:
-            measured = self._measured_rad()  # type: ignore[attr-defined]
+            measured = self._measured_rad()
             targets = [
                 self.servo.effective_target(t, m) for t, m in zip(targets, measured, strict=True)
             ]
-        self._apply_targets(targets)  # type: ignore[attr-defined]
+        self._apply_targets(targets)
 
     def joint_angles(self) -> list[float]:
         """Measured joint angles (degrees)."""
-        return [math.degrees(a) for a in self._measured_rad()]  # type: ignore[attr-defined]
+        return [math.degrees(a) for a in self._measured_rad()]
 
     def _begin_episode(self) -> None:
         self._steps = 0
         self._clock_s = 0.0
         self._failed = False
-        self._sample_every = max(1, round(1.0 / (self.settings.trajectory_rate_hz * self._dt)))  # type: ignore[attr-defined]
-        self._start_com = self.centre_of_mass()  # type: ignore[attr-defined]
+        self._sample_every = max(1, round(1.0 / (self.settings.trajectory_rate_hz * self._dt)))
+        self._start_com = self.centre_of_mass()
         self._rows: list[tuple[float, float, float, float]] = []
         self._record()
 
     def _record(self) -> None:
-        com = self.centre_of_mass()  # type: ignore[attr-defined]
+        com = self.centre_of_mass()
         if not np.all(np.isfinite(com)) or xy_distance(self._start_com, com) > _FLUNG_AWAY_M:
             self._failed = True
         self._rows.append((self._steps * self._dt, float(com[0]), float(com[1]), float(com[2])))
@@ -89,7 +115,7 @@ class SteppedEpisode:
         every = self._sample_every
         while self._steps < end:
             next_sample = (self._steps // every + 1) * every
-            self._step(min(end, next_sample) - self._steps)  # type: ignore[attr-defined]
+            self._step(min(end, next_sample) - self._steps)
             if self._steps == next_sample:
                 self._record()
 
@@ -104,13 +130,12 @@ class SteppedEpisode:
 
     def travelled_distance(self) -> float | None:
         """XY distance (m) of the centre of mass from where the episode started."""
-        return xy_distance(self._start_com, self.centre_of_mass())  # type: ignore[attr-defined]
+        return xy_distance(self._start_com, self.centre_of_mass())
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:
         """The robot file's (roll, pitch, yaw) per module: the thesis' simulated IMU."""
         return [
-            (float(m.roll_deg), float(m.pitch_deg), float(m.yaw_deg))
-            for m in self.robot.modules  # type: ignore[attr-defined]
+            (float(m.roll_deg), float(m.pitch_deg), float(m.yaw_deg)) for m in self.robot.modules
         ]
 
     @property

@@ -8,6 +8,14 @@ is the same as in ``sim run``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import ServoChoice
+
 import os
 import time
 from collections.abc import Mapping, Sequence
@@ -66,20 +74,20 @@ class _Recording(RobotInterface):
 
 
 def render_episode(
-    robot: object,
-    gait_table: object,
+    robot: Robot,
+    gait_table: GaitTables,
     frequency_hz: float,
     out: Path,
     *,
     time_s: float = 8.0,
     engine: str = "bullet",
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     controller: str = "open-loop",
     settings: SimSettings | None = None,
     fps: float = 6.0,
     size: tuple[int, int] = (320, 240),
     oscillators: Sequence[object] | None = None,
-    protocol: str = "general",
+    protocol: ProtocolName = "general",
     role_tables: Mapping[str, object] | None = None,
 ) -> Episode:
     """Run one episode and write it as an animated ``.gif`` or a ``.png`` filmstrip.

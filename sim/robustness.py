@@ -13,12 +13,16 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hormodular.sim.errors import SimError
 from hormodular.sim.perturb import PerturbationModel, World
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.controller.role_table import GaitTables
 
 
 @dataclass(frozen=True)
@@ -30,7 +34,7 @@ class GaitJob:
     """
 
     robot: str
-    gait_table: object | None
+    gait_table: GaitTables | None
     frequency_hz: float
     oscillators: tuple[object, ...] | None
     controller: str

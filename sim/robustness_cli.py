@@ -10,7 +10,9 @@ from dataclasses import replace
 from pathlib import Path
 
 
-def register_robustness(sim_sub: argparse._SubParsersAction, add_episode_options: Callable) -> None:
+def register_robustness(
+    sim_sub: argparse._SubParsersAction[argparse.ArgumentParser], add_episode_options: Callable
+) -> None:
     """Add ``sim robustness`` (episode options as ``sim run``)."""
     parser = sim_sub.add_parser(
         "robustness", help="a gait's speed over sampled perturbed worlds and per-factor sweeps"

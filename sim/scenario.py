@@ -21,6 +21,11 @@ given, the modules read their orientations from the simulated IMU).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+
 import functools
 import math
 import os
@@ -87,7 +92,7 @@ class Scenario:
     time_s: float
     detached_at_start: tuple[Link, ...]
     events: tuple[LinkEvent, ...]
-    protocol: str = "general"
+    protocol: ProtocolName = "general"
     lifetime_periods: int = 1
     imu_noise_deg: float | None = None
     source: str | None = None

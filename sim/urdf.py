@@ -14,6 +14,7 @@ import math
 import warnings
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -22,6 +23,10 @@ from hormodular.fileio import write_bytes_atomic, write_text_atomic
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
 from hormodular.sim.geometry import HALVES, ModuleGeometry
 from hormodular.sim.inertia import combine
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import PcbChoice, ServoChoice
 
 _COLOURS = {"lower": "0.15 0.15 0.15 1", "upper": "1.0 0.4 0.0 1"}
 MESH_FOLDER = "meshes"
@@ -204,7 +209,9 @@ def write_urdf(assembly: Assembly, out_dir: Path) -> Path:
     return write_text_atomic(out_dir / f"{assembly.name}.urdf", urdf_text(assembly))
 
 
-def build_urdf(robot: object, servo: object, out_dir: Path, *, pcb: object | None = None) -> Path:
+def build_urdf(
+    robot: Robot, servo: ServoChoice, out_dir: Path, *, pcb: PcbChoice | None = None
+) -> Path:
     """Build the URDF of ``robot`` made of REPY modules around ``servo`` into ``out_dir``.
 
     Args:

@@ -17,11 +17,16 @@ import html
 import json
 import shutil
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hormodular.sim.errors import SimError
 from hormodular.sim.recording import Recording
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import ServoChoice
 
 #: The viewer's files inside the package (three.js bundle, licence, viewer script, style).
 STATIC_DIR = Path(__file__).parent / "static" / "viewer"
@@ -30,7 +35,7 @@ ASSET_FILES = ("three.bundle.min.js", "three-LICENSE.txt", "viewer.js", "viewer.
 _COLOURS = {"lower": "#2b2b2b", "upper": "#ff6600"}
 
 
-def viewer_tree(robot: object, servo: object = "futaba3003s") -> dict[str, object]:
+def viewer_tree(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, object]:
     """The robot's bodies and kinematic tree for the viewer (no meshes; small JSON).
 
     Returns:
@@ -80,7 +85,7 @@ def viewer_tree(robot: object, servo: object = "futaba3003s") -> dict[str, objec
 
 
 @functools.lru_cache(maxsize=4)
-def viewer_meshes(servo: object = "futaba3003s") -> dict[str, object]:
+def viewer_meshes(servo: ServoChoice = "futaba3003s") -> dict[str, object]:
     """``{"meshes": {half: base64 binary STL}, "colours": {half: "#rrggbb"}}`` of a servo's
     modules: the print meshes the CAD writes (module frame, metres)."""
     from hormodular.sim.geometry import HALVES, geometry_for
@@ -93,7 +98,7 @@ def viewer_meshes(servo: object = "futaba3003s") -> dict[str, object]:
     return {"meshes": meshes, "colours": dict(_COLOURS)}
 
 
-def viewer_model(robot: object, servo: object = "futaba3003s") -> dict[str, object]:
+def viewer_model(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, object]:
     """:func:`viewer_tree` plus :func:`viewer_meshes`: everything the viewer draws."""
     return {**viewer_tree(robot, servo), **viewer_meshes(servo)}
 

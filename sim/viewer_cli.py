@@ -9,7 +9,8 @@ from pathlib import Path
 
 
 def register_view(
-    sim_sub: argparse._SubParsersAction, add_episode_options: Callable[..., None]
+    sim_sub: argparse._SubParsersAction[argparse.ArgumentParser],
+    add_episode_options: Callable[..., None],
 ) -> None:
     """Add ``sim view`` (episode options as ``sim run``) to the ``sim`` group."""
     view = sim_sub.add_parser(

@@ -201,7 +201,9 @@ detached_at_start: [{module: 0, connector: right}]
 
 
 # -------------------------------------------------------------------------- CLI
-def _sim_subparsers(parser: argparse.ArgumentParser) -> argparse._SubParsersAction:
+def _sim_subparsers(
+    parser: argparse.ArgumentParser,
+) -> argparse._SubParsersAction[argparse.ArgumentParser]:
     def sub(p):
         return next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
 
