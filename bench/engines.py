@@ -17,6 +17,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 THESIS_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 COMPARED_ENGINES: tuple[str, str] = ("bullet", "mujoco")
@@ -45,7 +46,7 @@ def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, object, flo
 
 def compare_engines(
     robot_name: str, gaits: Sequence[tuple[str, object, float]], *, time_s: float = 30.0
-) -> list[dict[str, object]]:
+) -> list[dict[str, Any]]:
     """One row per gait: speed and heading in each engine, their ratio and angle."""
     from hormodular.controller import OscillatorLimitWarning, oscillators_for
     from hormodular.robots import load_robot
@@ -61,7 +62,7 @@ def compare_engines(
     drives += [(label, oscillators_for(robot, table, f)) for label, table, f in gaits]
     rows = []
     for label, oscillators in drives:
-        row: dict[str, object] = {"robot": robot_name, "gait": label}
+        row: dict[str, Any] = {"robot": robot_name, "gait": label}
         for engine in COMPARED_ENGINES:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", OscillatorLimitWarning)
@@ -70,8 +71,8 @@ def compare_engines(
                 )
             row[f"{engine}_cm_s"] = round(episode.speed_cm_s, 3)
             row[f"{engine}_heading_deg"] = round(_heading_deg(episode.trajectory), 1)
-        row["ratio"] = round(row["mujoco_cm_s"] / row["bullet_cm_s"], 3)  # type: ignore[operator]
-        turn = (row["mujoco_heading_deg"] - row["bullet_heading_deg"] + 180.0) % 360.0 - 180.0  # type: ignore[operator]
+        row["ratio"] = round(row["mujoco_cm_s"] / row["bullet_cm_s"], 3)
+        turn = (row["mujoco_heading_deg"] - row["bullet_heading_deg"] + 180.0) % 360.0 - 180.0
         row["heading_difference_deg"] = round(turn, 1)
         rows.append(row)
     return rows
@@ -88,7 +89,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("build/bench/engines.json"))
     args = parser.parse_args(argv)
     extra = _run_gaits(args.run)
-    rows: list[dict[str, object]] = []
+    rows: list[dict[str, Any]] = []
     print("| robot | gait | PyBullet cm/s | MuJoCo cm/s | MuJoCo / PyBullet | headings |")
     print("|---|---|---|---|---|---|")
     for name in args.robots:

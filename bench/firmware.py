@@ -17,6 +17,7 @@ import json
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -37,7 +38,7 @@ RAM_START = 0x100
 RAM_END = 0x8FF
 
 
-def sweep(step_deg: int = 5) -> dict[str, object]:
+def sweep(step_deg: int = 5) -> dict[str, Any]:
     """Measure the error of every pin at servo degrees 0, step, ..., 180."""
     with tempfile.TemporaryDirectory(prefix="hormodular-bench-fw-") as tmp:
         out = Path(tmp)
@@ -75,7 +76,7 @@ def _us(cycles: float) -> float:
     return round(cycles * 1e6 / F_CPU_HZ, 1)
 
 
-def load(frames: int = 1000) -> dict[str, object]:
+def load(frames: int = 1000) -> dict[str, Any]:
     """Two boards under full serial and I2C load for ``frames`` servo frames."""
     commands = [[20 + 10 * ((block + j) % 15) for j in range(16)] for block in range(15)]
     updates = int(frames * 0.020 / protocol.wire_seconds(protocol.set_all(*commands[0]))) + 40
@@ -103,7 +104,7 @@ def load(frames: int = 1000) -> dict[str, object]:
             trains = pulse_trains(pair.events())
         stats = json.loads(stats_path.read_text())
         ram = {"master": images[0].size.ram_bytes, "slave": images[1].size.ram_bytes}
-    result: dict[str, object] = {"status": status}
+    result: dict[str, Any] = {"status": status}
     for board, prefix in (("master", ""), ("slave", "slave:")):
         errors, periods, counts = [], [], []
         for index, pin in enumerate(SERVO_PINS):

@@ -17,6 +17,7 @@ import json
 import statistics
 import sys
 import time
+from typing import Any
 
 from hormodular.controller.concurrent import (
     ClockConditions,
@@ -39,7 +40,7 @@ def bench_case(
     seeds: int,
     duration_s: float,
     lifetime_periods: int = 8,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Run ``seeds`` seeded runs of one case; return its summary row."""
     robot = load_robot(robot_name)
     periods, wrong, wrong_after = [], [], []

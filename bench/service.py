@@ -20,6 +20,7 @@ import tempfile
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import httpx
 import numpy as np
@@ -91,7 +92,7 @@ def _timed_gets(client: httpx.Client, ids: list[str], count: int) -> tuple[list[
 
 def measure(
     *, runs: int, population: int, generations: int, time_s: float, requests: int, workers: int
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Run the benchmark and return its figures."""
     with tempfile.TemporaryDirectory(prefix="hm-bench-service-") as tmp:
         process, url = start_service(Path(tmp), workers, runs)

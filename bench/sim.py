@@ -14,6 +14,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 BULLET_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-11-2")
 PLANAR_ROBOTS: tuple[str, ...] = ("Kusanagi-8",)
@@ -31,15 +32,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("build/bench/sim.json"))
     args = parser.parse_args(argv)
 
-    results: dict[str, list[dict[str, object]]] = {"bullet": [], "planar": []}
+    results: dict[str, list[dict[str, Any]]] = {"bullet": [], "planar": []}
     print("| robot | bare RTF | oscillators RTF | controller RTF | controller / bare |")
     print("|---|---|---|---|---|")
     for name in BULLET_ROBOTS:
         result = bench_bullet(load_robot(name), time_s=args.time_s, fidelity=not args.no_fidelity)
         results["bullet"].append(result)
         print(
-            f"| {name} | {result['bare']['real_time_factor']} | "  # type: ignore[index]
-            f"{result['oscillators']['real_time_factor']} | "  # type: ignore[index]
+            f"| {name} | {result['bare']['real_time_factor']} | "
+            f"{result['oscillators']['real_time_factor']} | "
             f"{result['controller']['real_time_factor']} | {result['controller_overhead']} |",
             flush=True,
         )
@@ -48,14 +49,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = bench_planar(load_robot(name), time_s=args.time_s)
         results["planar"].append(result)
         print(
-            f"\n{name}: planar {result['planar']['real_time_factor']}x, "  # type: ignore[index]
-            f"bullet {result['bullet']['real_time_factor']}x real time, "  # type: ignore[index]
+            f"\n{name}: planar {result['planar']['real_time_factor']}x, "
+            f"bullet {result['bullet']['real_time_factor']}x real time, "
             f"speedup {result['speedup']}",
             flush=True,
         )
         write_json_atomic(args.out, results)
     for result in results["bullet"]:
-        for row in result["fidelity"]:  # type: ignore[union-attr]
+        for row in result["fidelity"]:
             print(f"fidelity {result['robot']} {row}")
     print(f"wrote {args.out}", file=sys.stderr)
     return 0

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import Any
 
 from hormodular.bom.catalog import Catalog, load_catalog
 from hormodular.bom.compose import THESIS_SERVO, CadFacts
@@ -44,7 +45,7 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     cads = {s: _facts(out, s) for s in servos}
     folder = out / "bom"
     artifacts: list[Artifact] = []
-    summary: list[dict[str, object]] = []
+    summary: list[dict[str, Any]] = []
     with progress(total=len(robots), description="bom", json_lines=json_lines) as bar:
         for name in robots:
             facts = robot_facts(name)
@@ -100,7 +101,7 @@ def _priced(catalog: Catalog, servo: str) -> bool:
     return True
 
 
-def _summary_row(report: BomReport) -> dict[str, object]:
+def _summary_row(report: BomReport) -> dict[str, Any]:
     return {
         "robot": report.robot,
         "servo": report.servo,

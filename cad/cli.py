@@ -22,7 +22,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     """Add the ``cad`` command group."""
     parser = subparsers.add_parser("cad", help="generate printable REPY-2.1 module parts")
     commands = parser.add_subparsers(dest="cad_command", metavar="COMMAND")
-    parser.set_defaults(func=lambda _args: (parser.print_help(sys.stderr), 2)[1])
+
+    def usage(_args: argparse.Namespace) -> int:
+        parser.print_help(sys.stderr)
+        return 2
+
+    parser.set_defaults(func=usage)
 
     build = commands.add_parser("build", help="write STLs, collision meshes and parts.json")
     _add_hardware_options(build)

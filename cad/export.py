@@ -127,6 +127,7 @@ def build_parts(
     assembly = trimesh.util.concatenate(
         [module.lower_mesh(), module.upper_mesh(), module.servo_placeholder()]
     )
+    assert isinstance(assembly, trimesh.Trimesh)  # meshes concatenate to a mesh
     files["assembly.stl"] = stl_bytes(assembly)
     # Each half in assembly pose (module frame, mm): the simulator's visual meshes.
     visual = {"lower": "visual/lower.stl", "servo": "visual/servo.stl"}

@@ -249,7 +249,7 @@ def _combine(pieces: list[tuple[trimesh.Trimesh, float]]) -> LinkInertial:
         centres.append(np.asarray(mesh.center_mass))
         inertias.append(np.asarray(mesh.moment_inertia))  # about its own centre of mass
     total = sum(masses)
-    com = sum(m * c for m, c in zip(masses, centres, strict=True)) / total
+    com = sum((m * c for m, c in zip(masses, centres, strict=True)), np.zeros(3)) / total
     inertia = np.zeros((3, 3))
     for m, c, i in zip(masses, centres, inertias, strict=True):
         d = c - com

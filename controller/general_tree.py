@@ -141,7 +141,11 @@ def rooted_code(
 
 
 def _orientation_key(o: Orientation) -> tuple[int, int, int]:
-    return tuple(round(a / 90.0) % 4 for a in (o.roll_deg, o.pitch_deg, o.yaw_deg))  # type: ignore[return-value]
+    return (
+        round(o.roll_deg / 90.0) % 4,
+        round(o.pitch_deg / 90.0) % 4,
+        round(o.yaw_deg / 90.0) % 4,
+    )
 
 
 def choose_head(tree: Tree, *, tolerance_deg: float = DEFAULT_TOLERANCE_DEG) -> tuple[int, str]:

@@ -20,7 +20,7 @@ from hormodular.controller.interface import RobotInterface
 from hormodular.controller.network import HormoneNetwork, ProtocolName
 from hormodular.controller.orientation import Orientation
 from hormodular.controller.oscillator import SinusoidalOscillator
-from hormodular.controller.role_table import RoleGaitTable, table_protocol, GaitTables
+from hormodular.controller.role_table import GaitTables, RoleGaitTable, table_protocol
 from hormodular.controller.thesis_module import ModuleState
 from hormodular.robots import Link, Robot
 
@@ -260,7 +260,7 @@ class ModularRobot:
             role_table = self._role_table(state.signature)
             if role_table is None or state.role_id not in role_table:
                 return None, None
-            return role_table.lookup(state.role_id), role_table.frequency_hz  # type: ignore[arg-type]
+            return role_table.lookup(state.role_id), role_table.frequency_hz
         configuration = state.configuration_id
         if isinstance(self.gait_table, GaitTable):
             table: GaitTable | None = self.gait_table

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import cast
 
 from hormodular.controller.errors import ControllerError
 from hormodular.controller.gait_table import GaitParameters, GaitTable
 from hormodular.controller.interface import RobotInterface
 from hormodular.controller.network import Discovery, ProtocolName, discover
 from hormodular.controller.oscillator import Oscillator, SinusoidalOscillator
-from hormodular.controller.role_table import RoleGaitTable, table_protocol, GaitTables
+from hormodular.controller.role_table import GaitTables, RoleGaitTable, table_protocol
 from hormodular.robots import Robot
 
 
@@ -35,10 +36,13 @@ def oscillators_for(
     """
     keyed_for = table_protocol(gait_table)
     discovery = discover(robot, protocol=protocol if protocol is not None else keyed_for)
+    # table_protocol tells the two kinds of table apart by their values
     if keyed_for == "general":
-        rows = _role_rows(robot, discovery, gait_table)  # type: ignore[arg-type]
+        rows = _role_rows(
+            robot, discovery, cast("RoleGaitTable | Mapping[str, RoleGaitTable]", gait_table)
+        )
     else:
-        rows = _id_rows(robot, discovery, gait_table)  # type: ignore[arg-type]
+        rows = _id_rows(robot, discovery, cast("GaitTable | Mapping[int, GaitTable]", gait_table))
     return [
         SinusoidalOscillator(p.amplitude_deg, p.offset_deg, p.phase_deg, frequency_hz) for p in rows
     ]
@@ -50,12 +54,13 @@ def _id_rows(
     if isinstance(gait_table, GaitTable):
         table = gait_table
     else:
-        if discovery.configuration_id not in gait_table:
+        configuration = discovery.configuration_id
+        if configuration is None or configuration not in gait_table:
             raise ControllerError(
-                f"no gait table for configuration {discovery.configuration_id} of {robot.name}",
+                f"no gait table for configuration {configuration} of {robot.name}",
                 field="gait_table",
             )
-        table = gait_table[discovery.configuration_id]  # type: ignore[index]
+        table = gait_table[configuration]
     return [table.lookup(discovery.ids[index]) for index in range(robot.module_count)]
 
 
@@ -75,7 +80,7 @@ def _role_rows(
             f"no role table for signature {discovery.signature} of {robot.name}",
             field="gait_table",
         )
-    return [table.lookup(m.role_id) for m in discovery.modules]  # type: ignore[arg-type]
+    return [table.lookup(m.role_id) for m in discovery.modules]
 
 
 def run_open_loop(

@@ -37,20 +37,19 @@ class RoleGaitTable:
     configuration_id: int | None = None
     source: str | None = field(default=None, compare=False)
 
-    def lookup(self, role_id: str) -> GaitParameters:
-        """Parameters of ``role_id``.
+    def lookup(self, role_id: str | None) -> GaitParameters:
+        """Parameters of ``role_id`` (``None``, a module without a role, is unknown too).
 
         Raises:
             GaitTableError: unknown role (named in the message).
         """
-        try:
+        if role_id is not None and role_id in self.entries:
             return self.entries[role_id]
-        except KeyError:
-            raise GaitTableError(
-                f"no gait parameters for role {role_id} of configuration {self.signature}",
-                source=self.source,
-                field=f"role {role_id}",
-            ) from None
+        raise GaitTableError(
+            f"no gait parameters for role {role_id} of configuration {self.signature}",
+            source=self.source,
+            field=f"role {role_id}",
+        )
 
     def __contains__(self, role_id: object) -> bool:
         return role_id in self.entries

@@ -14,7 +14,7 @@ import math
 import statistics
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from hormodular.evolve.executor import Executor
 from hormodular.evolve.fitness import evaluate_task
 from hormodular.evolve.genome import GaitGenome
 from hormodular.evolve.runner import Evolution, FitnessFunction, RunSpec, make_task
+
+if TYPE_CHECKING:
+    from hormodular.sim.episode import EngineName
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -110,7 +113,7 @@ def compare(
     population: int = 40,
     generations: int = 16,
     time_s: float = 30.0,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     executor: Executor,
     fitness: FitnessFunction = evaluate_task,
 ) -> dict[str, Any]:

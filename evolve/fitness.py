@@ -19,11 +19,12 @@ if TYPE_CHECKING:
     from hormodular.controller import GaitTable
     from hormodular.robots import Robot
     from hormodular.sim import Episode
+    from hormodular.sim.episode import EngineName
 
 log = logging.getLogger("hormodular.evolve")
 
 #: Simulator engines an evolution may use.
-ENGINES: tuple[str, ...] = ("bullet", "planar", "mujoco")
+ENGINES: tuple[EngineName, ...] = ("bullet", "planar", "mujoco")
 #: The servo of a run that names none (the thesis' Futaba S3003).
 DEFAULT_SERVO = "futaba3003s"
 
@@ -41,7 +42,7 @@ class EvaluationTask:
     rows: tuple[tuple[int, float, float, float], ...]
     frequency_hz: float
     time_s: float
-    engine: str
+    engine: EngineName
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
 
@@ -76,7 +77,7 @@ def simulate_individual(
     gait_table: GaitTable,
     frequency_hz: float,
     time_s: float,
-    engine: str,
+    engine: EngineName,
     *,
     record_fps: float | None = None,
     servo: str = DEFAULT_SERVO,
@@ -117,7 +118,7 @@ def evaluate_individual(
     gait_table: GaitTable,
     frequency_hz: float,
     time_s: float,
-    engine: str,
+    engine: EngineName,
     *,
     servo: str = DEFAULT_SERVO,
     pcb: str | None = None,

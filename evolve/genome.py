@@ -23,11 +23,6 @@ it by role (``role_table_from_gait_table``; evolve writes both files). Modules t
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from hormodular.controller.network import ProtocolName
-
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
@@ -38,6 +33,7 @@ from hormodular.evolve.errors import EvolveError
 
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
+    from hormodular.controller.network import ProtocolName
     from hormodular.robots import Robot
 
 

@@ -37,6 +37,7 @@ from hormodular.evolve.optimizer import OPTIMIZERS, Optimizer, make_optimizer, o
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
+    from hormodular.sim.episode import EngineName
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -77,7 +78,7 @@ class RunSpec:
     generations: int = 16
     time_s: float = 30.0
     seed: int = 1
-    engine: str = "bullet"
+    engine: EngineName = "bullet"
     bounds: GaitBounds | None = None
     de_f: float = 1.0
     de_cr: float = 0.9

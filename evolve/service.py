@@ -16,7 +16,7 @@ from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 import platformdirs
 from fastapi import APIRouter, Depends, FastAPI, Header, HTTPException, Request
@@ -71,6 +71,10 @@ class ServiceSettings:
     events_poll_s: float = 0.5
 
 
+#: A run's status as the API reports it (the store's statuses).
+RunStatus = Literal["queued", "running", "done", "failed", "cancelled"]
+
+
 class ServiceError(HormodularError):
     """The service was asked to start in an unsafe or impossible way."""
 
@@ -105,7 +109,7 @@ class RunSummary(BaseModel):
     """One run in the list; speeds in cm/s, times in Unix seconds."""
 
     id: str
-    status: Literal["queued", "running", "done", "failed", "cancelled"]
+    status: RunStatus
     robot: str
     optimizer: str
     population: int
@@ -276,7 +280,7 @@ def create_app(
             components["RunRequest"] = request
         return schema
 
-    app.openapi = openapi  # type: ignore[method-assign]
+    app.openapi = openapi  # type: ignore[method-assign]  # FastAPI's documented override
 
     @app.get("/", include_in_schema=False)
     def dashboard() -> FileResponse:
@@ -340,7 +344,7 @@ def summary(run: RunRecord) -> RunSummary:
     """The list view of a run."""
     return RunSummary(
         id=run.id,
-        status=run.status,  # type: ignore[arg-type]
+        status=cast("RunStatus", run.status),  # pydantic checks the value
         robot=run.robot_name,
         optimizer=str(run.spec.get("optimizer")),
         population=int(run.spec.get("population", 0)),

@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options, check_role_tables
@@ -244,7 +245,7 @@ def run_robot(args: argparse.Namespace) -> int:
     from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
-    summary: dict[str, object] = {"robot": robot.name, "port": args.port, "seconds": args.time}
+    summary: dict[str, Any] = {"robot": robot.name, "port": args.port, "seconds": args.time}
     oscillators = None
     if args.gait is not None:  # everything slow happens before the link opens
         if args.protocol == "general" or args.role_table:
@@ -271,7 +272,7 @@ def run_robot(args: argparse.Namespace) -> int:
             controller = ModularRobot(
                 robot,
                 interface,
-                tables,  # type: ignore[arg-type]
+                tables,
                 frequencies,
                 t_step=args.step,
                 protocol=protocol,
@@ -288,7 +289,7 @@ def run_robot(args: argparse.Namespace) -> int:
             updates_dropped=interface.updates_dropped,
             board=interface.status(),
         )
-    failed = summary["board"].get("relay_failed", 0)  # type: ignore[union-attr]
+    failed = summary["board"].get("relay_failed", 0)
     if failed:
         print(
             f"warning: {failed} relay(s) to the slave board failed (joints 8.. did not all "
@@ -299,7 +300,7 @@ def run_robot(args: argparse.Namespace) -> int:
         print(json.dumps(summary))
     else:
         board = summary["board"]
-        counters = " ".join(f"{k}={v}" for k, v in board.items())  # type: ignore[union-attr]
+        counters = " ".join(f"{k}={v}" for k, v in board.items())
         mode = summary["mode"] if oscillators is not None else f"hormone/{summary['protocol']}"
         print(
             f"{robot.name}: {mode} for {args.time:g} s on {args.port}, "

@@ -18,6 +18,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from hormodular.firmware.errors import FirmwareError, ToolchainError
 from hormodular.firmware.toolchain import build_all, require_tool, run_tool
@@ -133,11 +134,11 @@ class EmulatedBoard:
     def __exit__(self, *exc: object) -> None:
         self.stop()
 
-    def events(self) -> list[dict[str, object]]:
+    def events(self) -> list[dict[str, Any]]:
         """Every line the harness wrote so far (pulses, LED, I2C)."""
         return read_events(self.pulses)
 
-    def pulses_since(self, t_us: int, pin: str | None = None) -> list[dict[str, object]]:
+    def pulses_since(self, t_us: int, pin: str | None = None) -> list[dict[str, Any]]:
         """Pulse lines starting at or after ``t_us`` (emulated time), optionally one pin."""
         return [
             e
@@ -263,7 +264,7 @@ def start_board(
     )
 
 
-def read_events(path: Path) -> list[dict[str, object]]:
+def read_events(path: Path) -> list[dict[str, Any]]:
     """Parse the harness' JSON lines; a line still being written is skipped."""
     events = []
     try:
@@ -278,7 +279,7 @@ def read_events(path: Path) -> list[dict[str, object]]:
     return events
 
 
-def pulse_trains(events: Sequence[dict[str, object]]) -> dict[str, list[tuple[int, int]]]:
+def pulse_trains(events: Sequence[dict[str, Any]]) -> dict[str, list[tuple[int, int]]]:
     """Pin -> ``[(t_us, pulse_us), ...]`` in time order."""
     trains: dict[str, list[tuple[int, int]]] = {}
     for event in events:

@@ -7,9 +7,23 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import TypedDict
 
 from hormodular.build import Artifact, available_stages, run_stage
 from hormodular.errors import HormodularError
+
+
+class _ArtifactRow(TypedDict):
+    path: str
+    description: str
+
+
+class _StageRow(TypedDict):
+    """One stage of the ``--json`` summary."""
+
+    stage: str
+    seconds: float
+    artifacts: list[_ArtifactRow]
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -36,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
         stages = [s for s in stages if s in args.only]
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
-    summary: list[dict[str, object]] = []
+    summary: list[_StageRow] = []
     for stage in stages:
         start = time.perf_counter()
         artifacts: list[Artifact] = run_stage(stage, out, json_lines=False)
@@ -58,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _print_table(summary: list[dict[str, object]]) -> None:
+def _print_table(summary: list[_StageRow]) -> None:
     from rich.console import Console
     from rich.table import Table
 
@@ -67,6 +81,6 @@ def _print_table(summary: list[dict[str, object]]) -> None:
     table.add_column("artifact")
     table.add_column("what")
     for entry in summary:
-        for artifact in entry["artifacts"]:  # type: ignore[attr-defined]
+        for artifact in entry["artifacts"]:
             table.add_row(str(entry["stage"]), artifact["path"], artifact["description"])
     Console(file=sys.stdout, width=160).print(table)

@@ -180,7 +180,7 @@ def _fmt(x: float, y: float) -> str:
 
 def _holes(excellon: object) -> list[Hole]:
     holes = []
-    for obj in excellon.objects:  # type: ignore[attr-defined]
+    for obj in excellon.objects:
         shape = object_shape(obj)
         prims = list(obj.to_primitives(MM))
         prim = prims[0]
@@ -194,7 +194,7 @@ def _holes(excellon: object) -> list[Hole]:
 
 def _pads(layer: object) -> list[Pad]:
     pads = []
-    for obj in layer.objects:  # type: ignore[attr-defined]
+    for obj in layer.objects:
         if type(obj).__name__ == "Flash" and obj.polarity_dark:
             flash = obj.converted(MM)
             pads.append(Pad(flash.x, flash.y, object_shape(obj)))
@@ -212,7 +212,7 @@ def _nearest(pads: list[Pad], x: float, y: float) -> tuple[Pad | None, float]:
 
 def _outline_polygon(layer: object) -> Polygon | None:
     strokes = []
-    for obj in layer.objects:  # type: ignore[attr-defined]
+    for obj in layer.objects:
         for prim in obj.to_primitives(MM):
             if hasattr(prim, "cx"):
                 strokes.append(
@@ -383,7 +383,7 @@ def _check_ipc_nets(report: FabReport, records: list[_Record], expected: Schemat
         if ipc_name in owner:
             wrong.append(f"{name} and {owner[ipc_name]} share the IPC net {ipc_name}")
         owner[ipc_name] = name
-        if len(name) <= IPC_NET_NAME_CHARS and ipc_name.upper() != name.upper():  # type: ignore[union-attr]
+        if len(name) <= IPC_NET_NAME_CHARS and ipc_name.upper() != name.upper():
             wrong.append(f"{name} is called {ipc_name} in the IPC-D-356 netlist")
     report._many("net(s) that differ between schematic and IPC-D-356 netlist", wrong)
     via_nets = {r.net for r in records if r.reference is None}

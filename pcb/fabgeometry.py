@@ -83,7 +83,7 @@ def object_shape(obj: object) -> BaseGeometry:
     """The area one Gerber object (flash, line, arc, region) covers, dark and clear parts
     of an aperture macro applied in order."""
     shape: BaseGeometry = Polygon()
-    for primitive in obj.to_primitives(MM):  # type: ignore[attr-defined]
+    for primitive in obj.to_primitives(MM):
         piece = primitive_shape(primitive)
         shape = shape.union(piece) if primitive.polarity_dark else shape.difference(piece)
     return shape

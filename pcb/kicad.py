@@ -11,6 +11,7 @@ import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from hormodular.pcb.errors import PcbError
 
@@ -104,13 +105,13 @@ class CheckReport:
         )
 
 
-def _violations(entries: list[dict[str, object]]) -> tuple[Violation, ...]:
+def _violations(entries: list[dict[str, Any]]) -> tuple[Violation, ...]:
     return tuple(
         Violation(
             type=str(v.get("type", "")),
             severity=str(v.get("severity", "")),
             description=str(v.get("description", "")),
-            items=tuple(str(i.get("description", "")) for i in v.get("items", [])),  # type: ignore[union-attr]
+            items=tuple(str(i.get("description", "")) for i in v.get("items", [])),
         )
         for v in entries
     )

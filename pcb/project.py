@@ -14,6 +14,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
+from typing import Any
 
 from hormodular.fileio import write_text_atomic
 from hormodular.pcb.circuit import DEFAULT_TRACK_WIDTH_MM, Circuit, load_circuit
@@ -42,7 +43,7 @@ def project_files(project_dir: Path = PROJECT_DIR) -> dict[str, Path]:
     }
 
 
-def project_settings(circuit: Circuit) -> dict[str, object]:
+def project_settings(circuit: Circuit) -> dict[str, Any]:
     """The ``.kicad_pro`` content: design rules and net classes of the board."""
     classes = [
         {

@@ -96,7 +96,7 @@ class Assembly:
         for module in self.modules:
             for half in HALVES:
                 for mesh in self.geometry.half(half).collision:
-                    vertices = np.asarray(mesh.vertices, float)  # type: ignore[attr-defined]
+                    vertices = np.asarray(mesh.vertices, float)
                     points.append(vertices @ module.rotation.T + module.position_m)
         return np.concatenate(points)
 
@@ -111,8 +111,8 @@ def assemble(robot: Robot, geometry: ModuleGeometry) -> Assembly:
         SimError: two linked connectors whose faces do not meet (their world normals are
             not opposite), a connector the module does not have, or a closed loop.
     """
-    name = str(robot.name)  # type: ignore[attr-defined]
-    specs = list(robot.modules)  # type: ignore[attr-defined]
+    name = str(robot.name)
+    specs = list(robot.modules)
     if not specs:
         raise SimError("robot has no modules", source=name)
     rotations = {int(s.index): np.asarray(s.rotation, float) for s in specs}
@@ -140,9 +140,7 @@ def assemble(robot: Robot, geometry: ModuleGeometry) -> Assembly:
             joints.append(TreeJoint(body, other, "revolute", f"joint{module}", sign * axis, module))
             reached.add(other)
             queue.append(other)
-        for connector, (remote, remote_connector) in sorted(
-            robot.neighbours(module).items()  # type: ignore[attr-defined]
-        ):
+        for connector, (remote, remote_connector) in sorted(robot.neighbours(module).items()):
             local = _connector(geometry, name, module, connector)
             if local.half != half:
                 continue
@@ -189,7 +187,7 @@ def _central_module(robot: Robot, indices: list[int]) -> int:
         queue = deque([start])
         while queue:
             module = queue.popleft()
-            for remote, _ in robot.neighbours(module).values():  # type: ignore[attr-defined]
+            for remote, _ in robot.neighbours(module).values():
                 if remote not in depth:
                     depth[remote] = depth[module] + 1
                     queue.append(remote)

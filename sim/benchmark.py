@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from hormodular.sim.gaits import default_gait
 from hormodular.sim.settings import SimSettings
@@ -82,7 +82,7 @@ def bench_bullet(
     time_s: float = 30.0,
     servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Bare / oscillators / controller wall times and the fidelity check (``sim bench``)."""
     return bench_engine(robot, engine="bullet", time_s=time_s, servo=servo, fidelity=fidelity)
 
@@ -94,7 +94,7 @@ def bench_engine(
     time_s: float = 30.0,
     servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """``sim bench`` of a 3-D engine (``"bullet"`` or ``"mujoco"``), one schema for both.
 
     Bare stepping, a replay of precomputed targets, open-loop oscillators and the hormone
@@ -149,7 +149,7 @@ def _bench_one(
     servo: ServoChoice,
     only: bool = False,
     repeats: int = 1,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """The timed runs of one engine (``only``: the oscillators alone, best of ``repeats``)."""
     from hormodular.controller import FrequencyTable, ModularRobot, discover, run_open_loop
     from hormodular.sim.episode import simulated_robot
@@ -181,7 +181,7 @@ def _bench_one(
 
     oscillator_s = _timed(open_loop, sim.reset, repeats=repeats)
     oscillator_speed = 100 * sim.travelled_distance() / sim.time()
-    result: dict[str, object] = {
+    result: dict[str, Any] = {
         "oscillators": {**_entry(oscillator_s, time_s), "speed_cm_s": round(oscillator_speed, 3)},
         "_sim": sim,
     }
@@ -201,7 +201,7 @@ def _bench_one(
     sim.close()
     iterations = settings.mujoco_iterations if engine == "mujoco" else settings.solver_iterations
     return {
-        "robot": robot.name,  # type: ignore[attr-defined]
+        "robot": robot.name,
         "engine": engine,
         "sim_time_s": time_s,
         "gait": gait_name,
@@ -344,7 +344,7 @@ def fidelity_check(
     servo: ServoChoice = "futaba3003s",
     time_s: float = FIDELITY_TIME_S,
     engine: str = "bullet",
-) -> list[dict[str, object]]:
+) -> list[dict[str, Any]]:
     """Speeds of the reference gaits under the fast defaults and the accurate setting.
 
     Each speed is the mean over the drop jitters of :data:`FIDELITY_SEEDS`; both
@@ -394,7 +394,7 @@ def fidelity_check(
 
 def bench_planar(
     robot: Robot, *, time_s: float = 30.0, servo: ServoChoice = "futaba3003s"
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """The same gait on the planar and the PyBullet engine, side by side.
 
     Each engine replays the gait's joint targets, computed once beforehand, so the
@@ -413,7 +413,7 @@ def bench_planar(
         [o.value(k * control_step) for o in oscillators]
         for k in range(round(time_s / control_step))
     ]
-    result: dict[str, object] = {"robot": robot.name, "sim_time_s": time_s, "gait": gait_name}  # type: ignore[attr-defined]
+    result: dict[str, Any] = {"robot": robot.name, "sim_time_s": time_s, "gait": gait_name}
     times, open_loop = {}, {}
     for name, factory in (("planar", PlanarRobot), ("bullet", SimulatedRobot)):
         sim = factory(robot, servo=servo)

@@ -7,6 +7,7 @@ import json
 import logging
 import math
 from pathlib import Path
+from typing import Any
 
 from hormodular import argtypes
 from hormodular.sim.episode import ENGINES as ENGINE_NAMES
@@ -368,7 +369,7 @@ def _sim_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def bench_text(result: dict[str, object]) -> str:
+def bench_text(result: dict[str, Any]) -> str:
     """The benchmark result as text: ``key: value`` lines, then one table per group.
 
     Scalars come first; mappings of numbers (one per timed episode) share one table, a row

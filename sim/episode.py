@@ -8,20 +8,13 @@ repeated evaluations reuse the loaded and settled world.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from hormodular.controller.network import ProtocolName
-    from hormodular.controller.role_table import GaitTables
-    from hormodular.robots import Robot
-    from hormodular.sim.geometry import ServoChoice
-
 import logging
 import math
 import time
 from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal, TypeAlias, get_args
 
 import numpy as np
 
@@ -30,14 +23,31 @@ from hormodular.sim.perturb import PerturbedInterface, World
 from hormodular.sim.recording import Recording, RecordingRobot
 from hormodular.sim.settings import SimSettings
 
+if TYPE_CHECKING:
+    from hormodular.controller import Oscillator, RobotInterface
+    from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
+    from hormodular.sim.bullet import SimulatedRobot
+    from hormodular.sim.geometry import ServoChoice
+    from hormodular.sim.mujoco_engine import MujocoRobot
+    from hormodular.sim.planar import PlanarRobot
+
+    #: A simulated robot of any engine.
+    SimEngine: TypeAlias = SimulatedRobot | MujocoRobot | PlanarRobot
+
 log = logging.getLogger("hormodular.sim")
 
-ENGINES = ("bullet", "planar", "mujoco")
-CONTROLLERS = ("open-loop", "hormone")
+#: The physics engines: PyBullet, pymunk (planar robots) and MuJoCo.
+EngineName = Literal["bullet", "planar", "mujoco"]
+ENGINES: tuple[EngineName, ...] = get_args(EngineName)
+#: Open-loop oscillators from the discovered IDs, or the hormone controller at run time.
+ControllerName = Literal["open-loop", "hormone"]
+CONTROLLERS: tuple[ControllerName, ...] = get_args(ControllerName)
 #: Faster than this (m/s) a modular robot is not walking: the physics exploded.
 _MAX_PLAUSIBLE_SPEED_M_S = 5.0
 _CACHE_SIZE = 2
-_SIMULATORS: OrderedDict[str, object] = OrderedDict()
+_SIMULATORS: OrderedDict[str, SimEngine] = OrderedDict()
 
 
 @dataclass
@@ -64,7 +74,7 @@ class Episode:
     ids: dict[int, int] | None
     failed: bool
     configuration_id: int | None = None
-    extra: dict[str, object] = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
     recording: Recording | None = None
 
     @property
@@ -76,12 +86,12 @@ class Episode:
 def simulated_robot(
     robot: Robot,
     *,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     servo: ServoChoice = "futaba3003s",
     settings: SimSettings | None = None,
     with_visuals: bool = False,
     world: World | None = None,
-):
+) -> SimEngine:
     """A new simulated robot on ``engine`` (``"bullet"``, ``"planar"`` or ``"mujoco"``) in
     ``world`` (perturbed worlds: PyBullet only)."""
     if engine == "bullet":
@@ -106,11 +116,11 @@ def simulated_robot(
 def cached_simulated_robot(
     robot: Robot,
     *,
-    engine: str,
+    engine: EngineName,
     servo: ServoChoice,
     settings: SimSettings | None,
     world: World | None = None,
-):
+) -> SimEngine:
     """A simulated robot reused across calls with the same inputs (small LRU)."""
     key = repr((engine, robot, servo, settings, world))
     sim = _SIMULATORS.pop(key, None)
@@ -118,7 +128,7 @@ def cached_simulated_robot(
         sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings, world=world)
         while len(_SIMULATORS) >= _CACHE_SIZE:
             _, old = _SIMULATORS.popitem(last=False)
-            old.close()  # type: ignore[attr-defined]
+            old.close()
     _SIMULATORS[key] = sim
     return sim
 
@@ -129,9 +139,9 @@ def evaluate_gait(
     frequency_hz: float,
     *,
     time_s: float = 30.0,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     servo: ServoChoice = "futaba3003s",
-    controller: str = "open-loop",
+    controller: ControllerName = "open-loop",
     settings: SimSettings | None = None,
     protocol: ProtocolName = "general",
     record_fps: float | None = None,
@@ -178,7 +188,7 @@ def evaluate_gait(
 
         oscillators = oscillators_for(robot, gait_table, frequency_hz)
 
-        def drive(interface) -> tuple[None, None]:
+        def drive(interface: RobotInterface) -> tuple[dict[int, int] | None, int | None]:
             run_open_loop(interface, oscillators, time_s)
             return None, None
 
@@ -187,7 +197,7 @@ def evaluate_gait(
 
         tables = hormone_tables(robot, gait_table, frequency_hz, protocol=protocol)
 
-        def drive(interface) -> tuple[dict[int, int] | None, int | None]:
+        def drive(interface: RobotInterface) -> tuple[dict[int, int] | None, int | None]:
             return _run_hormone(robot, interface, *tables, time_s, protocol, world is not None)
 
     return _episode(sim, drive, record_fps, world)
@@ -195,10 +205,10 @@ def evaluate_gait(
 
 def evaluate_oscillators(
     robot: Robot,
-    oscillators: Sequence[object],
+    oscillators: Sequence[Oscillator],
     *,
     time_s: float = 30.0,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     servo: ServoChoice = "futaba3003s",
     settings: SimSettings | None = None,
     record_fps: float | None = None,
@@ -227,8 +237,8 @@ def _check_time(time_s: float) -> None:
 
 
 def _episode(
-    sim: object,
-    drive: Callable[[object], tuple[dict[int, int] | None, int | None]],
+    sim: SimEngine,
+    drive: Callable[[RobotInterface], tuple[dict[int, int] | None, int | None]],
     record_fps: float | None = None,
     world: World | None = None,
 ):
@@ -241,8 +251,8 @@ def _episode(
     if record_fps is not None:
         assembly = getattr(sim, "assembly", None)
         root = assembly.root[0] if assembly is not None else 0
-        recorder = RecordingRobot(sim, fps=record_fps, root_module=root)  # type: ignore[arg-type]
-    sim.reset()  # type: ignore[attr-defined]
+        recorder = RecordingRobot(sim, fps=record_fps, root_module=root)
+    sim.reset()
     if recorder is not None:
         recorder.begin()
     start = time.perf_counter()
@@ -250,19 +260,19 @@ def _episode(
     configuration_id: int | None = None
     failed = False
     try:
-        interface = sim if recorder is None else recorder
+        interface: RobotInterface = sim if recorder is None else recorder
         if world is not None:
             interface = PerturbedInterface(interface, world)
         ids, configuration_id = drive(interface)
-        distance = float(sim.travelled_distance())  # type: ignore[attr-defined]
+        distance = float(sim.travelled_distance())
     except Exception as error:  # engine errors (pybullet.error, NaN maths) are failures
         if _is_bad_input(error):
             raise
         log.warning("physics failed: %s: %s", type(error).__name__, error)
         failed, distance = True, math.nan
     wall = time.perf_counter() - start
-    sim_time = float(sim.time())  # type: ignore[attr-defined]
-    failed = failed or bool(sim.failed) or not math.isfinite(distance)  # type: ignore[attr-defined]
+    sim_time = float(sim.time())
+    failed = failed or bool(sim.failed) or not math.isfinite(distance)
     if not failed and sim_time > 0 and distance / sim_time > _MAX_PLAUSIBLE_SPEED_M_S:
         failed = True
     return Episode(
@@ -270,7 +280,7 @@ def _episode(
         speed_cm_s=100.0 * distance / sim_time if not failed and sim_time > 0 else math.nan,
         sim_time_s=sim_time,
         wall_s=wall,
-        trajectory=sim.trajectory(),  # type: ignore[attr-defined]
+        trajectory=sim.trajectory(),
         ids=ids,
         failed=failed,
         configuration_id=configuration_id,
@@ -278,11 +288,11 @@ def _episode(
     )
 
 
-def _finished(recorder: RecordingRobot, sim: object) -> Recording:
+def _finished(recorder: RecordingRobot, sim: SimEngine) -> Recording:
     return recorder.finish(
-        robot=str(sim.robot.name),  # type: ignore[attr-defined]
+        robot=str(sim.robot.name),
         engine=str(getattr(sim, "engine", type(sim).__name__)),
-        com=sim.trajectory(),  # type: ignore[attr-defined]
+        com=sim.trajectory(),
     )
 
 

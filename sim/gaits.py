@@ -7,10 +7,13 @@ from typing import TYPE_CHECKING
 from hormodular.sim.errors import SimError
 
 if TYPE_CHECKING:
+    from hormodular.controller import GaitParameters, GaitTable, Oscillator
     from hormodular.robots import Robot
 
 
-def wave_gait(robot: Robot, amplitude_deg: float, offset_deg: float, phase_step_deg: float):
+def wave_gait(
+    robot: Robot, amplitude_deg: float, offset_deg: float, phase_step_deg: float
+) -> GaitTable:
     """A travelling wave: module ``i`` gets ``(A, O, i * Δφ)``, keyed by its final ID.
 
     Final IDs of the thesis protocol; ``role_table_from_gait_table`` re-keys the table for
@@ -22,7 +25,7 @@ def wave_gait(robot: Robot, amplitude_deg: float, offset_deg: float, phase_step_
     from hormodular.controller import GaitParameters, GaitTable, discover
 
     ids = discover(robot, protocol="thesis").ids
-    entries = {}
+    entries: dict[int, GaitParameters] = {}
     for index in sorted(ids):
         entries.setdefault(
             ids[index],
@@ -41,7 +44,7 @@ def wave_oscillators(
     offset_deg: float,
     phase_step_deg: float,
     frequency_hz: float,
-) -> list[object]:
+) -> list[Oscillator]:
     """One oscillator per module index: module ``i`` gets phase ``i * Δφ`` (open loop).
 
     Unlike :func:`wave_gait` this works when modules share a final ID (a snake's middle).
@@ -55,11 +58,11 @@ def wave_oscillators(
             float(phase_step_deg * index) % 360.0,
             float(frequency_hz),
         )
-        for index in range(len(robot.modules))  # type: ignore[attr-defined]
+        for index in range(len(robot.modules))
     ]
 
 
-def parse_wave(text: str):
+def parse_wave(text: str) -> tuple[float, float, float]:
     """``"A,O,DPHI"`` (degrees) -> ``(A, O, DPHI)`` floats."""
     try:
         a, o, phi = (float(part) for part in text.split(","))
@@ -68,7 +71,7 @@ def parse_wave(text: str):
     return a, o, phi
 
 
-def default_gait(robot: Robot):
+def default_gait(robot: Robot) -> tuple[str, GaitTable, float]:
     """The thesis' evolved gait and frequency for its three configurations, else a wave.
 
     Returns ``(description, gait table, frequency_hz)``; robots other than the thesis
@@ -80,7 +83,7 @@ def default_gait(robot: Robot):
         bundled_gait_table,
     )
 
-    name = str(robot.name)  # type: ignore[attr-defined]
+    name = str(robot.name)
     for configuration, configuration_name in CONFIGURATION_NAMES.items():
         if configuration_name == name:
             frequency = bundled_frequency_table().lookup(configuration)

@@ -162,6 +162,14 @@ def geometry_for(servo: ServoChoice, *, pcb: PcbChoice | None = None) -> ModuleG
     return _CACHE[key]
 
 
+def stl_data(mesh: trimesh.Trimesh) -> bytes:
+    """Binary STL bytes of ``mesh`` (trimesh's own export)."""
+    data = mesh.export(file_type="stl")
+    if not isinstance(data, bytes):
+        raise TypeError(f"trimesh exported STL as {type(data).__name__}, not bytes")
+    return data
+
+
 def _to_metres(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     copy = mesh.copy()
     copy.apply_scale(MM)

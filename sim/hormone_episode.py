@@ -11,7 +11,7 @@ orientations from the robot file or read from the simulated IMU (``sim/imu.py``)
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from hormodular.controller.network import DEFAULT_PROTOCOL, PROTOCOLS, ProtocolName
 from hormodular.sim.episode import Episode, _check_time, _episode, simulated_robot
@@ -19,8 +19,10 @@ from hormodular.sim.errors import SimError
 from hormodular.sim.settings import SimSettings
 
 if TYPE_CHECKING:
-    from hormodular.controller.role_table import GaitTables
+    from hormodular.controller import FrequencyTable, RobotInterface
+    from hormodular.controller.role_table import GaitTables, RoleGaitTable
     from hormodular.robots import Robot
+    from hormodular.sim.episode import EngineName, SimEngine
     from hormodular.sim.geometry import ServoChoice
 
 
@@ -30,8 +32,8 @@ def hormone_tables(
     frequency_hz: float,
     *,
     protocol: ProtocolName = DEFAULT_PROTOCOL,
-    role_tables: Mapping[str, object] | None = None,
-) -> tuple[object, object]:
+    role_tables: Mapping[str, RoleGaitTable] | None = None,
+) -> tuple[GaitTables, FrequencyTable]:
     """``(gait tables, frequency table)`` for ``ModularRobot`` under ``protocol``.
 
     General: the bundled role tables, then ``role_tables``, then ``gait_table`` (keyed by
@@ -43,7 +45,7 @@ def hormone_tables(
             with the thesis protocol. GaitTableError: ``gait_table`` without one of the
             robot's IDs (general protocol, when re-keying it).
     """
-    from hormodular.controller import FrequencyTable, discover
+    from hormodular.controller import FrequencyTable, GaitTable, discover
     from hormodular.controller.role_table import bundled_role_library, role_table_from_gait_table
 
     if protocol not in PROTOCOLS:
@@ -52,16 +54,22 @@ def hormone_tables(
             field="protocol",
         )
     if protocol == "general":
-        tables: dict[str, object] = {**bundled_role_library(), **dict(role_tables or {})}
-        if gait_table is not None:
-            own = role_table_from_gait_table(robot, gait_table, frequency_hz)  # type: ignore[arg-type]
+        tables: dict[str, RoleGaitTable] = {**bundled_role_library(), **dict(role_tables or {})}
+        if isinstance(gait_table, GaitTable):
+            own = role_table_from_gait_table(robot, gait_table, frequency_hz)
             tables[own.signature] = own
+        elif gait_table is not None:
+            raise SimError(
+                "the general protocol re-keys one gait table by final module ID; "
+                f"got {type(gait_table).__name__}",
+                field="gait_table",
+            )
         return tables, FrequencyTable({})
     if role_tables:
         raise SimError("role tables need the general protocol", field="role_tables")
     if gait_table is None:
         raise SimError("the thesis protocol needs a gait table", field="gait_table")
-    configuration = discover(robot, protocol="thesis").configuration_id  # type: ignore[arg-type]
+    configuration = discover(robot, protocol="thesis").configuration_id
     frequencies = FrequencyTable(
         {configuration if configuration is not None else 0: float(frequency_hz)}
     )
@@ -76,11 +84,11 @@ def evaluate_hormone(
     protocol: ProtocolName = DEFAULT_PROTOCOL,
     imu_noise_deg: float | None = None,
     imu_seed: int = 0,
-    role_tables: Mapping[str, object] | None = None,
+    role_tables: Mapping[str, RoleGaitTable] | None = None,
     time_s: float = 30.0,
     servo: ServoChoice = "futaba3003s",
     settings: SimSettings | None = None,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     record_fps: float | None = None,
 ) -> Episode:
     """Simulate ``robot`` under the hormone controller for ``time_s`` seconds.
@@ -117,7 +125,7 @@ def evaluate_hormone(
     )
     _check_time(time_s)
     if engine == "bullet":
-        sim: object = ImuSimulatedRobot(
+        sim: SimEngine = ImuSimulatedRobot(
             robot,
             imu_noise_deg=imu_noise_deg or 0.0,
             imu_seed=imu_seed,
@@ -128,13 +136,13 @@ def evaluate_hormone(
         raise SimError("the simulated IMU needs the bullet engine", field="imu_noise_deg")
     else:
         sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
-    outcome: dict[str, object] = {}
+    outcome: dict[str, Any] = {}
 
-    def drive(interface) -> tuple[dict[int, int], int | None]:
+    def drive(interface: RobotInterface) -> tuple[dict[int, int] | None, int | None]:
         controller = ModularRobot(
-            robot,  # type: ignore[arg-type]
+            robot,
             interface,
-            tables,  # type: ignore[arg-type]
+            tables,
             frequencies,
             protocol=protocol,
             use_imu=imu_noise_deg is not None,
@@ -146,6 +154,6 @@ def evaluate_hormone(
     try:
         episode = _episode(sim, drive, record_fps)
     finally:
-        sim.close()  # type: ignore[attr-defined]
+        sim.close()
     episode.extra.update(protocol=protocol, imu_noise_deg=imu_noise_deg, **outcome)
     return episode

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -48,7 +48,7 @@ def orientation_from_rotation(rotation: np.ndarray) -> tuple[float, float, float
         yaw, pitch, roll = Rotation.from_matrix(np.asarray(rotation, float)).as_euler(
             "XYZ", degrees=True
         )
-    return tuple(_wrapped(a) for a in (roll, pitch, yaw))  # type: ignore[return-value]
+    return _wrapped(roll), _wrapped(pitch), _wrapped(yaw)
 
 
 def _wrapped(angle_deg: float) -> float:
@@ -169,9 +169,9 @@ class ImuSimulatedRobot(SimulatedRobot):
         imu_noise_deg: float = 0.0,
         imu_seed: int | None = 0,
         imu_half: str = "lower",
-        **options: object,
+        **options: Any,
     ):
-        super().__init__(robot, **options)  # type: ignore[arg-type]
+        super().__init__(robot, **options)
         self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:

@@ -8,16 +8,11 @@ signature) of the robot file's exact orientations.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from hormodular.controller.network import ProtocolName
-    from hormodular.robots import Robot
-
 import argparse
 import json
 import logging
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from hormodular.controller import (
     FrequencyTable,
@@ -30,6 +25,10 @@ from hormodular.controller.role_table import bundled_role_library
 from hormodular.errors import HormodularError
 from hormodular.robots import load_robot
 from hormodular.sim.imu import ImuSimulatedRobot, SimulatedIMU
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.robots import Robot
 
 THESIS_ROBOTS = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 
@@ -73,12 +72,12 @@ def _same_ids(
     robot: Robot, readings: list[tuple[float, float, float]], protocol: ProtocolName
 ) -> bool:
     tables = bundled_role_library() if protocol == "general" else bundled_gait_tables()
-    reference = discover(robot, protocol=protocol)  # type: ignore[arg-type]
+    reference = discover(robot, protocol=protocol)
     try:
         run = ModularRobot(
-            robot,  # type: ignore[arg-type]
+            robot,
             _Readings(readings),
-            tables,  # type: ignore[arg-type]
+            tables,
             FrequencyTable({0: 1.0}),
             protocol=protocol,
             use_imu=True,

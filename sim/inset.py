@@ -28,7 +28,7 @@ def inset_convex(mesh: object, distance_m: float = BULLET_CONVEX_MARGIN_M) -> ob
     import trimesh
     from scipy.spatial import HalfspaceIntersection
 
-    hull = mesh.convex_hull  # type: ignore[attr-defined]
+    hull = mesh.convex_hull
     normals = np.asarray(hull.face_normals, float)
     offsets = -np.einsum("ij,ij->i", normals, np.asarray(hull.triangles_center, float))
     # Halfspaces n.x + c <= 0, moved inwards: n.x + c + d <= 0.

@@ -40,7 +40,7 @@ from scipy.spatial.transform import Rotation
 from hormodular.fileio import write_bytes_atomic, write_text_atomic
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
 from hormodular.sim.bullet import cached_urdf
-from hormodular.sim.geometry import HALVES, ModuleGeometry
+from hormodular.sim.geometry import HALVES, ModuleGeometry, stl_data
 from hormodular.sim.inertia import Inertial, combine
 from hormodular.sim.merging import hidden_pairs, merging_is_exact
 from hormodular.sim.urdf import link_groups, link_name
@@ -50,6 +50,7 @@ from hormodular.sim.urdf import vector_text as _vec
 if TYPE_CHECKING:
     from hormodular.robots import Robot
     from hormodular.sim.geometry import PcbChoice, ServoChoice
+    from hormodular.sim.settings import SimSettings
 
 MESH_FOLDER = "meshes"
 #: Name of the free joint of the root body.
@@ -87,16 +88,16 @@ class MjcfPhysics:
     servo_p_gain: float = 8.3
 
     @classmethod
-    def from_settings(cls, settings: object) -> MjcfPhysics:
+    def from_settings(cls, settings: SimSettings) -> MjcfPhysics:
         """The MuJoCo fields of a ``SimSettings``."""
         return cls(
-            time_step_s=settings.mujoco_time_step_s,  # type: ignore[attr-defined]
-            iterations=settings.mujoco_iterations,  # type: ignore[attr-defined]
-            tolerance=settings.mujoco_tolerance,  # type: ignore[attr-defined]
-            friction=settings.friction,  # type: ignore[attr-defined]
-            cone=settings.mujoco_cone,  # type: ignore[attr-defined]
-            noslip_iterations=settings.mujoco_noslip_iterations,  # type: ignore[attr-defined]
-            servo_p_gain=settings.servo_p_gain,  # type: ignore[attr-defined]
+            time_step_s=settings.mujoco_time_step_s,
+            iterations=settings.mujoco_iterations,
+            tolerance=settings.mujoco_tolerance,
+            friction=settings.friction,
+            cone=settings.mujoco_cone,
+            noslip_iterations=settings.mujoco_noslip_iterations,
+            servo_p_gain=settings.servo_p_gain,
         )
 
 
@@ -110,16 +111,14 @@ _COLOURS = {"lower": "0.15 0.15 0.15 1", "upper": "1.0 0.4 0.0 1"}
 
 def mesh_assets(geometry: ModuleGeometry, *, with_visuals: bool = False) -> dict[str, bytes]:
     """Relative mesh path -> STL bytes of every collision piece (and print mesh)."""
-    files = {}
+    files: dict[str, bytes] = {}
     for half in HALVES:
         if with_visuals:
             visual = geometry.half(half).visual
-            files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}_print.stl"] = visual.export(  # type: ignore[attr-defined]
-                file_type="stl"
-            )
+            files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}_print.stl"] = stl_data(visual)
         for k, piece in enumerate(geometry.half(half).collision):
             path = f"{MESH_FOLDER}/{geometry.servo_name}_{mesh_name(half, k)}.stl"
-            files[path] = piece.export(file_type="stl")  # type: ignore[attr-defined]
+            files[path] = stl_data(piece)
     return files
 
 
@@ -266,7 +265,7 @@ def _add_body(
         mass=_num(inertial.mass_kg),
         fullinertia=_vec([i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]),
     )
-    for member, k, pos, quat in geoms:
+    for member, k, pos, geom_quat in geoms:
         geom = ET.SubElement(
             body,
             "geom",
@@ -274,7 +273,7 @@ def _add_body(
             type="mesh",
             mesh=mesh_name(member[1], k),
             pos=pos,
-            quat=quat,
+            quat=geom_quat,
         )
         if with_visuals:
             geom.set("group", "3")  # hidden by the default renderer
@@ -285,7 +284,7 @@ def _add_body(
                     type="mesh",
                     mesh=f"{member[1]}_print",
                     pos=pos,
-                    quat=quat,
+                    quat=geom_quat,
                     contype="0",
                     conaffinity="0",
                     mass="0",

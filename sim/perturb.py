@@ -24,6 +24,7 @@ import warnings
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -91,7 +92,7 @@ class World:
 
     def applied_settings(self, settings: SimSettings) -> SimSettings:
         """``settings`` with this world's friction and deadband."""
-        changes: dict[str, float] = {
+        changes: dict[str, Any] = {
             "servo_deadband_deg": settings.servo_deadband_deg + self.deadband_deg
         }
         if self.friction is not None:
@@ -117,7 +118,7 @@ class World:
             -g * math.cos(tilt),
         )
 
-    def factors(self) -> dict[str, object]:
+    def factors(self) -> dict[str, Any]:
         """The sampled factors, JSON-ready (the report's ``factors``)."""
         return {
             "friction": self.friction,
@@ -220,7 +221,8 @@ class PerturbationModel:
 def _one_factor(name: str, value: float, module_count: int) -> World:
     if name == "calibration_offset_deg":
         return World(calibration_offsets_deg=(value,) * module_count) if value else World()
-    return World(**{name: value})
+    factor: dict[str, Any] = {name: value}
+    return World(**factor)
 
 
 class PerturbedInterface(RobotInterface):

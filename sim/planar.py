@@ -128,7 +128,7 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
                 module = self.assembly.modules[module_index]
                 part = geometry.half(half)
                 inertials.append(part.inertial.rotated(module.rotation, module.position_m))
-                pieces = [np.asarray(mesh.vertices, float) for mesh in part.collision]  # type: ignore[attr-defined]
+                pieces = [np.asarray(mesh.vertices, float) for mesh in part.collision]
                 if self.settings.collision == "hull":
                     pieces = [np.concatenate(pieces)]  # one outline per half (fast)
                 for vertices in pieces:
@@ -279,7 +279,7 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
 
     def close(self) -> None:
         """Release the world."""
-        self._space = None  # type: ignore[assignment]
+        self._space = None
 
     def _measured_rad(self) -> list[float]:
         return [
@@ -332,7 +332,7 @@ def _space_stepper(space: object):
     try:
         from pymunk._chipmunk import lib
 
-        return lib.cpSpaceStep, space._space  # type: ignore[attr-defined]
+        return lib.cpSpaceStep, space._space
     except (ImportError, AttributeError):  # pragma: no cover - other pymunk layouts
         return (lambda s, dt: s.step(dt)), space
 

@@ -25,17 +25,12 @@ new robot gives.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from hormodular.controller.network import ProtocolName
-    from hormodular.sim.geometry import ServoChoice
-
 import itertools
 import logging
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -44,6 +39,11 @@ from hormodular.sim.imu import ImuSimulatedRobot, body_links
 from hormodular.sim.recorder import xy_distance
 from hormodular.sim.scenario import Scenario, link_text
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.sim.geometry import ServoChoice
+
 
 log = logging.getLogger("hormodular.sim")
 
@@ -104,12 +104,12 @@ class ReconfigurableRobot(ImuSimulatedRobot):
         **options: as :class:`~hormodular.sim.imu.ImuSimulatedRobot`.
     """
 
-    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: object):
+    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: Any):
         self._initial_ghosts = frozenset(int(g) for g in ghosts)
         self._ghosts: frozenset[int] = frozenset()
         # Ghosting changes one module's halves: they must be links of their own.
         settings = options.pop("settings", None) or SimSettings()
-        options["settings"] = replace(settings, merge_fixed_links=False)  # type: ignore[arg-type]
+        options["settings"] = replace(settings, merge_fixed_links=False)
         super().__init__(robot, **options)
 
     def _load(self) -> None:
@@ -232,7 +232,7 @@ class ScenarioRun:
     trajectory: np.ndarray = field(repr=False)
     failed: bool = False
 
-    def to_json(self) -> dict[str, object]:
+    def to_json(self) -> dict[str, Any]:
         """JSON-able summary (NaN becomes None)."""
 
         def clean(value: object) -> object:
@@ -316,7 +316,7 @@ def run_scenario(
         controller = ModularRobot(
             robot,
             sim,
-            tables,  # type: ignore[arg-type]
+            tables,
             frequencies,
             protocol=protocol,
             lifetime_periods=scenario.lifetime_periods,

@@ -26,6 +26,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -68,7 +69,7 @@ class Recording:
         """Joints (= modules) per frame."""
         return int(self.joints_deg.shape[1])
 
-    def to_json(self) -> dict[str, object]:
+    def to_json(self) -> dict[str, Any]:
         """The version-1 document (rounded to 0.01 mm, 1e-5 and 0.001°: compact)."""
         return {
             "format": FORMAT,

@@ -8,18 +8,11 @@ is the same as in ``sim run``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from hormodular.controller.network import ProtocolName
-    from hormodular.controller.role_table import GaitTables
-    from hormodular.robots import Robot
-    from hormodular.sim.geometry import ServoChoice
-
 import os
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -28,6 +21,14 @@ from hormodular.sim.episode import Episode, simulated_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.settings import SimSettings
 
+if TYPE_CHECKING:
+    from hormodular.controller import Oscillator
+    from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables, RoleGaitTable
+    from hormodular.robots import Robot
+    from hormodular.sim.episode import ControllerName, EngineName, SimEngine
+    from hormodular.sim.geometry import ServoChoice
+
 #: Frames of a PNG filmstrip.
 FILMSTRIP_FRAMES = 6
 
@@ -35,42 +36,42 @@ FILMSTRIP_FRAMES = 6
 class _Recording(RobotInterface):
     """Delegates to a simulated robot and grabs a frame every ``1/fps`` simulated seconds."""
 
-    def __init__(self, sim: object, fps: float, size: tuple[int, int]):
+    def __init__(self, sim: SimEngine, fps: float, size: tuple[int, int]):
         self.sim = sim
-        self.joint_count = sim.joint_count  # type: ignore[attr-defined]
+        self.joint_count = sim.joint_count
         self.period = 1.0 / fps
         self.size = size
         self.frames: list[np.ndarray] = []
 
     def start(self) -> None:
-        self.sim.start()  # type: ignore[attr-defined]
+        self.sim.start()
 
     def stop(self) -> None:
-        self.sim.stop()  # type: ignore[attr-defined]
+        self.sim.stop()
 
     def reset(self) -> None:
-        self.sim.reset()  # type: ignore[attr-defined]
+        self.sim.reset()
         self.frames.clear()
 
     def set_joint_angles(self, angles_deg: Sequence[float]) -> None:
-        self.sim.set_joint_angles(angles_deg)  # type: ignore[attr-defined]
+        self.sim.set_joint_angles(angles_deg)
 
     def joint_angles(self) -> list[float]:
-        return self.sim.joint_angles()  # type: ignore[attr-defined]
+        return self.sim.joint_angles()
 
     def advance(self, seconds: float) -> None:
-        self.sim.advance(seconds)  # type: ignore[attr-defined]
-        if self.sim.time() + 1e-9 >= len(self.frames) * self.period:  # type: ignore[attr-defined]
-            self.frames.append(self.sim.render_frame(*self.size))  # type: ignore[attr-defined]
+        self.sim.advance(seconds)
+        if self.sim.time() + 1e-9 >= len(self.frames) * self.period:
+            self.frames.append(self.sim.render_frame(*self.size))
 
     def time(self) -> float:
-        return self.sim.time()  # type: ignore[attr-defined]
+        return self.sim.time()
 
     def travelled_distance(self) -> float | None:
-        return self.sim.travelled_distance()  # type: ignore[attr-defined]
+        return self.sim.travelled_distance()
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:
-        return self.sim.module_orientations()  # type: ignore[attr-defined]
+        return self.sim.module_orientations()
 
 
 def render_episode(
@@ -80,15 +81,15 @@ def render_episode(
     out: Path,
     *,
     time_s: float = 8.0,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     servo: ServoChoice = "futaba3003s",
-    controller: str = "open-loop",
+    controller: ControllerName = "open-loop",
     settings: SimSettings | None = None,
     fps: float = 6.0,
     size: tuple[int, int] = (320, 240),
-    oscillators: Sequence[object] | None = None,
+    oscillators: Sequence[Oscillator] | None = None,
     protocol: ProtocolName = "general",
-    role_tables: Mapping[str, object] | None = None,
+    role_tables: Mapping[str, RoleGaitTable] | None = None,
 ) -> Episode:
     """Run one episode and write it as an animated ``.gif`` or a ``.png`` filmstrip.
 
@@ -118,10 +119,10 @@ def render_episode(
     configuration_id = None
     if controller == "hormone":
         controller_robot = ModularRobot(
-            robot,  # type: ignore[arg-type]
+            robot,
             recording,
-            tables,  # type: ignore[arg-type]
-            frequencies,  # type: ignore[arg-type]
+            tables,
+            frequencies,
             protocol=protocol,
         )
         run = controller_robot.run(time_s)

@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
@@ -22,7 +22,13 @@ from hormodular.sim.perturb import PerturbationModel, World
 from hormodular.sim.settings import SimSettings
 
 if TYPE_CHECKING:
+    from hormodular.cad import Servo
+    from hormodular.controller import Oscillator
     from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
+    from hormodular.sim.episode import ControllerName
+
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -36,22 +42,22 @@ class GaitJob:
     robot: str
     gait_table: GaitTables | None
     frequency_hz: float
-    oscillators: tuple[object, ...] | None
-    controller: str
+    oscillators: tuple[Oscillator, ...] | None
+    controller: ControllerName
     servo: str
     settings: SimSettings
     time_s: float
     world: World
 
 
-def _loaded(name: str, loader: Callable[[str], object], cache: dict[str, object]) -> object:
+def _loaded(name: str, loader: Callable[[str], _T], cache: dict[str, _T]) -> _T:
     if name not in cache:
         cache[name] = loader(name)
     return cache[name]
 
 
-_ROBOTS: dict[str, object] = {}
-_SERVOS: dict[str, object] = {}
+_ROBOTS: dict[str, Robot] = {}
+_SERVOS: dict[str, Servo] = {}
 
 
 def run_job(job: GaitJob) -> float:
@@ -118,7 +124,7 @@ def robustness_report(
     workers: int = 1,
     model: PerturbationModel | None = None,
     on_result: Callable[[int, int, float], None] | None = None,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """The gait of ``base`` (its world ignored) in nominal, sampled and swept worlds.
 
     Args:
@@ -140,7 +146,7 @@ def robustness_report(
     model = model or PerturbationModel()
     from hormodular.robots import load_robot
 
-    n = int(load_robot(base.robot).module_count)  # type: ignore[attr-defined]
+    n = int(load_robot(base.robot).module_count)
     worlds = [model.sample(seed, i, n) for i in range(samples)]
     sweeps = model.sweeps(n, imu=base.controller == "hormone")
     # The nominal value of each sweep is the nominal world: run it once.
@@ -181,7 +187,7 @@ def _with_world(base: GaitJob, world: World) -> GaitJob:
     return replace(base, world=world)
 
 
-def plot_report(report: dict[str, object], path: Path, *, title: str) -> None:
+def plot_report(report: dict[str, Any], path: Path, *, title: str) -> None:
     """PNG: histogram of the sampled speeds and one bar group per swept factor."""
     import matplotlib
 
@@ -190,9 +196,9 @@ def plot_report(report: dict[str, object], path: Path, *, title: str) -> None:
 
     from hormodular.fileio import write_bytes_atomic
 
-    speeds = [s["speed_cm_s"] for s in report["samples"]]  # type: ignore[index,union-attr]
+    speeds = [s["speed_cm_s"] for s in report["samples"]]
     speeds = [s for s in speeds if s is not None and math.isfinite(s)]
-    sensitivity: dict[str, dict[str, float]] = report["sensitivity"]  # type: ignore[assignment]
+    sensitivity: dict[str, dict[str, float]] = report["sensitivity"]
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2), width_ratios=(1, 1.6))
     left.hist(speeds, bins=max(5, min(30, len(speeds) // 2)), color="#4878a8")
     for key, style in (("nominal_cm_s", "-"), ("p10_cm_s", "--"), ("mean_cm_s", ":")):

@@ -88,7 +88,7 @@ def _sim_robustness(args: argparse.Namespace) -> int:
         f"p10 {report['p10_cm_s']:.2f}, worst {report['worst_cm_s']:.2f}"
         + (f", {report['failed']} failed" if report["failed"] else "")
     )
-    for name, points in report["sensitivity"].items():  # type: ignore[union-attr]
+    for name, points in report["sensitivity"].items():
         row = ", ".join(f"{value}: {speed:.2f}" for value, speed in points.items())
         print(f"  {name}: {row}")
     if args.plot is not None:

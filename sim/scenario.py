@@ -21,23 +21,22 @@ given, the modules read their orientations from the simulated IMU).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from hormodular.controller.network import ProtocolName
-
 import functools
 import math
 import os
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
 from hormodular.robots import Link, Robot, RobotFileError, load_robot
 from hormodular.robots.model import connector_index
 from hormodular.sim.errors import SimError
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
 
 ACTIONS = ("attach", "detach")
 _TOP_KEYS = {
@@ -209,10 +208,10 @@ def parse_scenario(text: str, *, source: str = "<text>") -> Scenario:
 
 def _positive(value: object, source: str, field: str, *, allow_zero: bool = False) -> float:
     ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    if not ok or value < 0 or (value == 0 and not allow_zero):  # type: ignore[operator]
+    if not ok or value < 0 or (value == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
         raise ScenarioError(f"must be a number {bound}, got {value!r}", source=source, field=field)
-    return float(value)  # type: ignore[arg-type]
+    return float(value)
 
 
 def _list(value: object, source: str, field: str) -> list[object]:

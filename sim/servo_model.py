@@ -11,6 +11,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.sim.geometry import ModuleGeometry
+    from hormodular.sim.settings import SimSettings
 
 
 @dataclass(frozen=True)
@@ -30,13 +35,13 @@ class ServoModel:
     deadband_rad: float = 0.0
 
     @classmethod
-    def for_module(cls, geometry: object, settings: object) -> ServoModel:
+    def for_module(cls, geometry: ModuleGeometry, settings: SimSettings) -> ServoModel:
         """The servo of a ``ModuleGeometry`` with the gain and deadband of ``SimSettings``."""
         return cls(
-            stall_torque_nm=geometry.stall_torque_nm,  # type: ignore[attr-defined]
-            no_load_speed_rad_s=geometry.no_load_speed_rad_s,  # type: ignore[attr-defined]
-            p_gain=settings.servo_p_gain,  # type: ignore[attr-defined]
-            deadband_rad=math.radians(settings.servo_deadband_deg),  # type: ignore[attr-defined]
+            stall_torque_nm=geometry.stall_torque_nm,
+            no_load_speed_rad_s=geometry.no_load_speed_rad_s,
+            p_gain=settings.servo_p_gain,
+            deadband_rad=math.radians(settings.servo_deadband_deg),
         )
 
     def commanded_speed(self, target_rad: float, angle_rad: float) -> float:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -93,7 +94,7 @@ class SimSettings:
         return (float(dx), float(dy), float(yaw))
 
     @classmethod
-    def accurate(cls, **changes: float) -> SimSettings:
+    def accurate(cls, **changes: Any) -> SimSettings:
         """High-accuracy reference: 1 kHz, 100 iterations, PyBullet's contact threshold.
 
         MuJoCo: 1 kHz, 100 iterations to a 1e-10 tolerance (the same model otherwise).

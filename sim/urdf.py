@@ -14,14 +14,14 @@ import math
 import warnings
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from hormodular.fileio import write_bytes_atomic, write_text_atomic
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
-from hormodular.sim.geometry import HALVES, ModuleGeometry
+from hormodular.sim.geometry import HALVES, ModuleGeometry, stl_data
 from hormodular.sim.inertia import combine
 
 if TYPE_CHECKING:
@@ -30,7 +30,7 @@ if TYPE_CHECKING:
 
 _COLOURS = {"lower": "0.15 0.15 0.15 1", "upper": "1.0 0.4 0.0 1"}
 MESH_FOLDER = "meshes"
-_MESH_FILES: dict[int, tuple[ModuleGeometry, dict[str, object]]] = {}
+_MESH_FILES: dict[int, tuple[ModuleGeometry, dict[str, Any]]] = {}
 
 
 def link_name(body: BodyKey) -> str:
@@ -42,7 +42,7 @@ def link_name(body: BodyKey) -> str:
 COLLISION_MODES = ("pieces", "hull")
 
 
-def mesh_files(geometry: ModuleGeometry) -> dict[str, object]:
+def mesh_files(geometry: ModuleGeometry) -> dict[str, Any]:
     """Relative mesh path -> ``trimesh.Trimesh`` for one module type.
 
     Per half: the print mesh (visual), the CAD's convex collision pieces, and their
@@ -57,7 +57,7 @@ def mesh_files(geometry: ModuleGeometry) -> dict[str, object]:
     cached = _MESH_FILES.get(id(geometry))
     if cached is not None and cached[0] is geometry:
         return cached[1]
-    files: dict[str, object] = {}
+    files: dict[str, Any] = {}
     for half in HALVES:
         part = geometry.half(half)
         files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}.stl"] = part.visual
@@ -75,7 +75,7 @@ def write_meshes(geometry: ModuleGeometry, out_dir: Path) -> list[Path]:
     """Write the module meshes below ``out_dir`` unless identical files are there."""
     written = []
     for relative, mesh in mesh_files(geometry).items():
-        data = mesh.export(file_type="stl")  # type: ignore[attr-defined]
+        data = stl_data(mesh)
         target = out_dir / relative
         if not target.exists() or _digest(target.read_bytes()) != _digest(data):
             write_bytes_atomic(target, data)
@@ -156,7 +156,7 @@ def _add_link(
     root: ET.Element,
     assembly: Assembly,
     members: list[BodyKey],
-    files: dict[str, object],
+    files: dict[str, Any],
     mode: str,
 ) -> None:
     """One URDF link made of ``members`` (bolted together), framed at the first one."""

@@ -23,10 +23,10 @@ def inertial_problems(urdf_path: Path) -> list[str]:
         if inertial is None:
             problems.append(f"link {name}: no <inertial>")
             continue
-        mass = float(inertial.find("mass").get("value"))  # type: ignore[union-attr]
+        mass = float(inertial.find("mass").get("value"))
         if not mass > 0:
             problems.append(f"link {name}: mass {mass} is not positive")
-        i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}  # type: ignore[union-attr]
+        i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
         tensor = np.array(
             [
                 [i["ixx"], i["ixy"], i["ixz"]],

@@ -17,7 +17,7 @@ import html
 import json
 import shutil
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,7 +35,7 @@ ASSET_FILES = ("three.bundle.min.js", "three-LICENSE.txt", "viewer.js", "viewer.
 _COLOURS = {"lower": "#2b2b2b", "upper": "#ff6600"}
 
 
-def viewer_tree(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, object]:
+def viewer_tree(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, Any]:
     """The robot's bodies and kinematic tree for the viewer (no meshes; small JSON).
 
     Returns:
@@ -85,27 +85,27 @@ def viewer_tree(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, o
 
 
 @functools.lru_cache(maxsize=4)
-def viewer_meshes(servo: ServoChoice = "futaba3003s") -> dict[str, object]:
+def viewer_meshes(servo: ServoChoice = "futaba3003s") -> dict[str, Any]:
     """``{"meshes": {half: base64 binary STL}, "colours": {half: "#rrggbb"}}`` of a servo's
     modules: the print meshes the CAD writes (module frame, metres)."""
-    from hormodular.sim.geometry import HALVES, geometry_for
+    from hormodular.sim.geometry import HALVES, geometry_for, stl_data
 
     geometry = geometry_for(servo)
     meshes = {}
     for half in HALVES:
-        data = geometry.half(half).visual.export(file_type="stl")  # type: ignore[attr-defined]
+        data = stl_data(geometry.half(half).visual)
         meshes[half] = base64.b64encode(data).decode("ascii")
     return {"meshes": meshes, "colours": dict(_COLOURS)}
 
 
-def viewer_model(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, object]:
+def viewer_model(robot: Robot, servo: ServoChoice = "futaba3003s") -> dict[str, Any]:
     """:func:`viewer_tree` plus :func:`viewer_meshes`: everything the viewer draws."""
     return {**viewer_tree(robot, servo), **viewer_meshes(servo)}
 
 
-def check_recording_fits(model: dict[str, object], recording: Recording, *, source: str) -> None:
+def check_recording_fits(model: dict[str, Any], recording: Recording, *, source: str) -> None:
     """Raise :class:`SimError` when ``recording`` is not of ``model``'s robot."""
-    modules = len({body["module"] for body in model["bodies"]})  # type: ignore[index]
+    modules = len({body["module"] for body in model["bodies"]})
     if recording.joint_count != modules:
         raise SimError(
             f"the recording has {recording.joint_count} joints but {model['robot']} has "
@@ -123,7 +123,7 @@ def check_recording_fits(model: dict[str, object], recording: Recording, *, sour
 
 
 def write_viewer_page(
-    out_dir: Path, model: dict[str, object], recording: Recording, *, title: str | None = None
+    out_dir: Path, model: dict[str, Any], recording: Recording, *, title: str | None = None
 ) -> Path:
     """Write a static replay page into ``out_dir``; return the path of ``index.html``.
 

@@ -95,9 +95,9 @@ def test_builtins_are_listed_and_load_with_digest_values():
 def test_servo_dataclasses_are_frozen():
     servo = load_servo("futaba3003s")
     with pytest.raises(AttributeError):
-        servo.mass_g = 1.0  # type: ignore[misc]
+        servo.mass_g = 1.0
     with pytest.raises(AttributeError):
-        load_pcb("skymega").side_mm = 1.0  # type: ignore[misc]
+        load_pcb("skymega").side_mm = 1.0
 
 
 def test_servo_file_yaml_and_toml(tmp_path):

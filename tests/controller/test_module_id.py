@@ -67,7 +67,7 @@ def _shapes(path: Path) -> list[int]:
     import xml.etree.ElementTree as ElementTree
 
     root = ElementTree.parse(path).getroot()
-    return [int(m.find("IDs/Shape").text) for m in root.findall("Module")]  # type: ignore[union-attr, arg-type]
+    return [int(m.find("IDs/Shape").text) for m in root.findall("Module")]
 
 
 @pytest.mark.parametrize("name", list(DIGEST_TOPOLOGY_IDS))

@@ -29,7 +29,7 @@ def make_client(tmp_path: Path, db_url: str | None = None, **overrides: object) 
         workers=1,
         max_runs=0,
         robots_dir=tmp_path / "robots",
-        **overrides,  # type: ignore[arg-type]
+        **overrides,
     )
     app = create_app(settings)
     return TestClient(app)

@@ -41,7 +41,7 @@ def test_every_documented_option_exists() -> None:
 
     parser = argparse.ArgumentParser()
     register_service(parser.add_subparsers())
-    serve = parser._subparsers._group_actions[0].choices["serve"]  # type: ignore[union-attr]
+    serve = parser._subparsers._group_actions[0].choices["serve"]
     known = {option for action in serve._actions for option in action.option_strings}
     documented = set(re.findall(r"`(--[a-z-]+)`", DOC.read_text()))
     assert documented - known == set()
@@ -60,11 +60,11 @@ REL_TOLERANCE = 1e-3
 def same_numbers(documented: object, actual: object) -> None:
     """The values of :data:`NUMBERS` keys (in nested JSON and SSE payloads) agree."""
     if isinstance(documented, list):
-        for want, got in zip(documented, actual, strict=True):  # type: ignore[arg-type]
+        for want, got in zip(documented, actual, strict=True):
             same_numbers(want, got)
     elif isinstance(documented, dict):
         for key, want in documented.items():
-            got = actual[key]  # type: ignore[index]
+            got = actual[key]
             if key in NUMBERS and want is None:
                 assert got is None, (key, got)
             elif key in NUMBERS:

@@ -22,12 +22,12 @@ from hormodular.sim.hormone_episode import hormone_tables
 def test_general_tables_are_the_bundled_ones_plus_the_robots_own_rekeyed() -> None:
     snake = load_robot("Kusanagi-3")
     tables, frequencies = hormone_tables(snake, None, 1.0)
-    assert set(tables) == set(bundled_role_library())  # type: ignore[arg-type]
-    assert frequencies.entries == {}  # type: ignore[attr-defined]
+    assert set(tables) == set(bundled_role_library())
+    assert frequencies.entries == {}
     wave = wave_gait(snake, 60.0, 0.0, 120.0)
     tables, _ = hormone_tables(snake, wave, 0.5)
     signature = discover(snake, protocol="general").signature
-    own = tables[signature]  # type: ignore[index]
+    own = tables[signature]
     assert own.frequency_hz == 0.5
     thesis_ids = discover(snake, protocol="thesis").ids
     roles = {m.index: m.role_id for m in discover(snake, protocol="general").modules}

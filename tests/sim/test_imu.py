@@ -68,10 +68,10 @@ def test_noise_is_seeded_and_of_the_asked_size():
 
 def test_bad_imu_settings_are_errors():
     with pytest.raises(SimError) as error:
-        SimulatedIMU(None, noise_deg=-1.0)  # type: ignore[arg-type]
+        SimulatedIMU(None, noise_deg=-1.0)
     assert error.value.field == "noise_deg"
     with pytest.raises(SimError):
-        SimulatedIMU(None, half="middle")  # type: ignore[arg-type]
+        SimulatedIMU(None, half="middle")
 
 
 @pytest.fixture(scope="module")
