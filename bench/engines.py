@@ -17,10 +17,14 @@ import sys
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hormodular.controller import GaitTable, Oscillator
+    from hormodular.sim.episode import EngineName
 
 THESIS_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
-COMPARED_ENGINES: tuple[str, str] = ("bullet", "mujoco")
+COMPARED_ENGINES: tuple[EngineName, EngineName] = ("bullet", "mujoco")
 
 
 def _heading_deg(trajectory) -> float:
@@ -29,11 +33,11 @@ def _heading_deg(trajectory) -> float:
     return math.degrees(math.atan2(dy, dx))
 
 
-def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, object, float]]]:
+def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, GaitTable, float]]]:
     """Robot name -> ``(label, gait table, frequency)`` of each run folder's best gait."""
     from hormodular.controller import load_gait_table
 
-    gaits: dict[str, list[tuple[str, object, float]]] = {}
+    gaits: dict[str, list[tuple[str, GaitTable, float]]] = {}
     for folder in folders:
         state = json.loads((folder / "state.json").read_text(encoding="utf-8"))
         best = json.loads((folder / "best.json").read_text(encoding="utf-8"))
@@ -45,7 +49,7 @@ def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, object, flo
 
 
 def compare_engines(
-    robot_name: str, gaits: Sequence[tuple[str, object, float]], *, time_s: float = 30.0
+    robot_name: str, gaits: Sequence[tuple[str, GaitTable, float]], *, time_s: float = 30.0
 ) -> list[dict[str, Any]]:
     """One row per gait: speed and heading in each engine, their ratio and angle."""
     from hormodular.controller import OscillatorLimitWarning, oscillators_for
@@ -55,7 +59,7 @@ def compare_engines(
 
     robot = load_robot(robot_name)
     _, thesis_table, thesis_frequency = default_gait(robot)
-    drives = [
+    drives: list[tuple[str, Sequence[Oscillator]]] = [
         ("thesis", oscillators_for(robot, thesis_table, thesis_frequency)),
         ("wave 60,0,120", wave_oscillators(robot, 60.0, 0.0, 120.0, 1.0)),
     ]

@@ -17,7 +17,7 @@ import json
 import statistics
 import sys
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hormodular.controller.concurrent import (
     ClockConditions,
@@ -27,14 +27,17 @@ from hormodular.controller.concurrent import (
 )
 from hormodular.robots import load_robot
 
+if TYPE_CHECKING:
+    from hormodular.controller import ProtocolName
+
 ROBOTS = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 LOSSES = (0.0, 0.1, 0.3)
-PROTOCOLS = ("thesis", "general")
+PROTOCOLS: tuple[ProtocolName, ...] = ("thesis", "general")
 
 
 def bench_case(
     robot_name: str,
-    protocol: str,
+    protocol: ProtocolName,
     loss: float,
     *,
     seeds: int,

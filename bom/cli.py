@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -139,7 +140,7 @@ def run_catalog(args: argparse.Namespace) -> int:
     if args.path:
         print(catalog.source)
         return 0
-    rows = [
+    rows: list[dict[str, Any]] = [
         {
             "id": item.id,
             "name": item.name,

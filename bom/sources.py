@@ -142,7 +142,8 @@ def plan_facts(cad: CadFacts, plan: Path) -> CadFacts:
             source=str(path),
             field="servo",
         )
-    slicer = data.get("slicer") if isinstance(data.get("slicer"), Mapping) else {}
+    raw_slicer = data.get("slicer")
+    slicer = raw_slicer if isinstance(raw_slicer, Mapping) else {}
     label = f"{slicer.get('name', 'slicer')} {slicer.get('version', '')} print plan {path}"
     return plan_parts_facts(cad, data.get("parts"), source=label.replace("  ", " "))
 
@@ -198,7 +199,8 @@ def sliced_facts(cad: CadFacts, servo_source: str | None = None) -> CadFacts:
 
 
 def _screw_count(data: Mapping[str, Any], servo: str, source: str) -> int:
-    module = data.get("module") if isinstance(data.get("module"), Mapping) else {}
+    raw_module = data.get("module")
+    module = raw_module if isinstance(raw_module, Mapping) else {}
     for value in (data.get("screw_count"), module.get("screw_count")):
         if value is not None:
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
@@ -215,7 +217,7 @@ def _material(data: Mapping[str, Any], source: str) -> tuple[Decimal | None, Dec
     material = data.get("material")
     if not isinstance(material, Mapping):
         return None, None
-    values = []
+    values: list[Decimal | None] = []
     for key in ("density_g_cm3", "solid_fraction"):
         value = material.get(key)
         if value is None:

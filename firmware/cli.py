@@ -6,10 +6,15 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options, check_role_tables
+
+if TYPE_CHECKING:
+    from hormodular.controller import FrequencyTable, ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -185,14 +190,14 @@ def run_emulate(args: argparse.Namespace) -> int:
     return 0  # not reached
 
 
-def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> float:
+def _frequency_for(robot: Robot, gait_source: str, frequency: float | None) -> float:
     """The given frequency, or the bundled one of the robot's configuration."""
     if frequency is not None:
         return frequency
     from hormodular.controller import bundled_frequency_table, discover
     from hormodular.firmware.errors import FirmwareError
 
-    discovery = discover(robot, protocol="thesis")  # type: ignore[arg-type]  # the table's key
+    discovery = discover(robot, protocol="thesis")  # the table's key
     table = bundled_frequency_table()
     if discovery.configuration_id is None or discovery.configuration_id not in table:
         raise FirmwareError(
@@ -203,7 +208,9 @@ def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> 
     return table.lookup(discovery.configuration_id)
 
 
-def _hormone_tables(args: argparse.Namespace, robot: object) -> tuple[str, object, object]:
+def _hormone_tables(
+    args: argparse.Namespace, robot: Robot
+) -> tuple[ProtocolName, GaitTables, FrequencyTable]:
     """``(protocol, gait tables, frequency table)`` of ``robot run --controller hormone``.
 
     General (default): the bundled role tables and the ``--role-table`` files; thesis:

@@ -357,8 +357,8 @@ class SerialRobot(RobotInterface):
             if not chunk:
                 return None
             self._rx += chunk
-        raw, _, self._rx = bytes(self._rx).partition(b"\n")
-        self._rx = bytearray(self._rx)
+        raw, _, rest = bytes(self._rx).partition(b"\n")
+        self._rx = bytearray(rest)
         text = raw.decode("ascii", errors="replace").strip()
         return text or None
 

@@ -149,6 +149,7 @@ def _include_flags() -> list[str]:
 
 
 def _compile(source: Path, obj: Path, extra: Sequence[str] = ()) -> Path:
+    flags: tuple[str, ...]
     if source.suffix == ".c":
         compiler, flags = require_tool("avr-gcc"), _C_FLAGS
     elif source.suffix == ".S":

@@ -37,7 +37,7 @@ class VectorCase:
         for i, step in enumerate(self.steps):
             if step.words[0] != "host":
                 continue
-            sends = []
+            sends: list[str] = []
             for following in self.steps[i + 1 :]:
                 if following.words[0] != "send":
                     break

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from hormodular.build import Artifact
 from hormodular.pcb.export import export_board
@@ -17,7 +18,7 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     """
     with progress(total=1, description="pcb", json_lines=json_lines) as bar:
         result = export_board(Path(out) / "pcb", render_size=STAGE_RENDER_SIZE)
-        summaries = {"erc": result.erc.summary(), "drc": result.drc.summary()}
+        summaries: dict[str, Any] = {"erc": result.erc.summary(), "drc": result.drc.summary()}
         bar.update(stage="pcb", **summaries, fab=result.fab.summary())
     return [Artifact(f.path, f.description) for f in result.files]
 

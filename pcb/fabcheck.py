@@ -37,6 +37,7 @@ import zipfile
 from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from gerbonara import LayerStack
@@ -178,7 +179,7 @@ def _fmt(x: float, y: float) -> str:
     return f"({x:.3f}, {y:.3f})"
 
 
-def _holes(excellon: object) -> list[Hole]:
+def _holes(excellon: Any) -> list[Hole]:  # gerbonara objects are untyped
     holes = []
     for obj in excellon.objects:
         shape = object_shape(obj)
@@ -192,7 +193,7 @@ def _holes(excellon: object) -> list[Hole]:
     return holes
 
 
-def _pads(layer: object) -> list[Pad]:
+def _pads(layer: Any) -> list[Pad]:
     pads = []
     for obj in layer.objects:
         if type(obj).__name__ == "Flash" and obj.polarity_dark:
@@ -210,7 +211,7 @@ def _nearest(pads: list[Pad], x: float, y: float) -> tuple[Pad | None, float]:
     return pads[best], float(distances[best])
 
 
-def _outline_polygon(layer: object) -> Polygon | None:
+def _outline_polygon(layer: Any) -> Polygon | None:
     strokes = []
     for obj in layer.objects:
         for prim in obj.to_primitives(MM):
@@ -222,7 +223,9 @@ def _outline_polygon(layer: object) -> Polygon | None:
             elif hasattr(prim, "x1"):
                 strokes.append(LineString([(prim.x1, prim.y1), (prim.x2, prim.y2)]))
             else:  # a flashed or filled shape on the profile layer: take its boundary
-                strokes.append(primitive_shape(prim).exterior)
+                filled = primitive_shape(prim)
+                assert isinstance(filled, Polygon)  # one flash or region: one polygon
+                strokes.append(filled.exterior)
     # Snap the stroke ends to a 1 um grid so touching ends join.
     snapped = [LineString(np.round(np.asarray(s.coords), 3)) for s in strokes]
     faces = sorted(polygonize(unary_union(snapped)), key=lambda p: p.area, reverse=True)
@@ -383,7 +386,7 @@ def _check_ipc_nets(report: FabReport, records: list[_Record], expected: Schemat
         if ipc_name in owner:
             wrong.append(f"{name} and {owner[ipc_name]} share the IPC net {ipc_name}")
         owner[ipc_name] = name
-        if len(name) <= IPC_NET_NAME_CHARS and ipc_name.upper() != name.upper():
+        if len(name) <= IPC_NET_NAME_CHARS and str(ipc_name).upper() != name.upper():
             wrong.append(f"{name} is called {ipc_name} in the IPC-D-356 netlist")
     report._many("net(s) that differ between schematic and IPC-D-356 netlist", wrong)
     via_nets = {r.net for r in records if r.reference is None}

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from typing import Any
 
 import shapely
 from gerbonara import graphic_primitives as gp
@@ -79,7 +80,7 @@ def primitive_shape(primitive: gp.GraphicPrimitive) -> BaseGeometry:
     raise TypeError(f"unknown Gerber primitive {type(primitive).__name__}")
 
 
-def object_shape(obj: object) -> BaseGeometry:
+def object_shape(obj: Any) -> BaseGeometry:
     """The area one Gerber object (flash, line, arc, region) covers, dark and clear parts
     of an aperture macro applied in order."""
     shape: BaseGeometry = Polygon()

@@ -283,7 +283,8 @@ def route(
     The last pass's result is returned.
     """
     base = _route_order(circuit, pads)
-    order, front = base, []
+    order = base
+    front: list[str] = []
     result = RouteResult()
     for attempt in range(ROUTING_PASSES):
         result = _route_pass(circuit, outline, pads, holes, order)

@@ -118,9 +118,9 @@ def symbol_pins(symbol: list[Expr]) -> list[Pin]:
                     number=str(number[1]),
                     name=str(name[1]),
                     electrical_type=str(pin[1]),
-                    x_mm=float(at[1]),
-                    y_mm=float(at[2]),
-                    angle_deg=float(at[3]),
+                    x_mm=float(str(at[1])),
+                    y_mm=float(str(at[2])),
+                    angle_deg=float(str(at[3])),
                 )
             )
     return pins

@@ -243,7 +243,7 @@ class Router:
         """(n, n) bool: nodes where a via of ``net`` may not be placed."""
         rules = self.rules
         via_r = rules.via_diameter / 2
-        both = self.blocked(net, via_r).any(axis=0)
+        both = np.asarray(self.blocked(net, via_r).any(axis=0))
         for pad in self.pads:  # no via in or against any pad, own net included
             self._mark_pad(both, pad, via_r + 0.1)
         for via in self.vias:  # keep own vias apart too (drill to drill)

@@ -146,6 +146,14 @@ def _instance(placed: _Placed, root: str, project: str) -> list[Expr]:
             _property("Datasheet", "", placed.x, placed.y, hide=True),
         ]
     in_bom = Atom("yes" if part is not None else "no")
+    pins: list[Expr] = [
+        [
+            Atom("pin"),
+            pin.number,
+            [Atom("uuid"), stable_uuid("pin", placed.reference, pin.number)],
+        ]
+        for pin in placed.pins
+    ]
     return [
         Atom("symbol"),
         [Atom("lib_id"), placed.lib_id],
@@ -157,14 +165,7 @@ def _instance(placed: _Placed, root: str, project: str) -> list[Expr]:
         [Atom("dnp"), Atom("no")],
         [Atom("uuid"), stable_uuid("symbol", placed.reference)],
         *fields,
-        *(
-            [
-                Atom("pin"),
-                pin.number,
-                [Atom("uuid"), stable_uuid("pin", placed.reference, pin.number)],
-            ]
-            for pin in placed.pins
-        ),
+        *pins,
         [
             Atom("instances"),
             [

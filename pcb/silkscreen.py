@@ -74,7 +74,7 @@ def place_labels(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutlin
             continue
         fp = footprints[part.reference]
         pads = {pad.GetNumber(): pad for pad in fp.Pads() if pad.GetNumber()}
-        outline = [
+        silk = [
             _box(pcbnew, item.GetBoundingBox())
             for item in fp.GraphicalItems()
             if item.GetLayer() == pcbnew.F_SilkS
@@ -85,12 +85,12 @@ def place_labels(pcbnew: Any, board: Any, circuit: Circuit, outline: BoardOutlin
             side = sides[(int(number) + 1) % len(sides)] if len(sides) > 1 else sides[0]
             pad_box = _box(pcbnew, pad.GetBoundingBox())
             cx, cy = (pad_box[0] + pad_box[2]) / 2, (pad_box[1] + pad_box[3]) / 2
-            if outline:  # beyond the part's own silkscreen outline
+            if silk:  # beyond the part's own silkscreen outline
                 pad_box = (
-                    min(pad_box[0], *(o[0] for o in outline)),
-                    min(pad_box[1], *(o[1] for o in outline)),
-                    max(pad_box[2], *(o[2] for o in outline)),
-                    max(pad_box[3], *(o[3] for o in outline)),
+                    min(pad_box[0], *(o[0] for o in silk)),
+                    min(pad_box[1], *(o[1] for o in silk)),
+                    max(pad_box[2], *(o[2] for o in silk)),
+                    max(pad_box[3], *(o[3] for o in silk)),
                 )
             text = _board_text(pcbnew, board, name, cx, cy, 0)
             box = _box(pcbnew, text.GetBoundingBox())

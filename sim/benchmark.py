@@ -17,7 +17,9 @@ from hormodular.sim.gaits import default_gait
 from hormodular.sim.settings import SimSettings
 
 if TYPE_CHECKING:
+    from hormodular.controller import Oscillator
     from hormodular.robots import Robot
+    from hormodular.sim.episode import EngineName
     from hormodular.sim.geometry import ServoChoice
 
 #: Reference gaits of the fidelity check besides the robot's benchmark gait (the thesis
@@ -38,7 +40,7 @@ FIDELITY_TIME_S = 10.0
 FIDELITY_SEEDS: tuple[int, ...] = (1, 2, 3)
 
 
-def bench_oscillators(robot: Robot) -> list[object]:
+def bench_oscillators(robot: Robot) -> list[Oscillator]:
     """The open-loop gait a benchmark drives: the thesis gait, else a 60/0/120 wave."""
     from hormodular.controller import oscillators_for
     from hormodular.sim.gaits import wave_oscillators
@@ -65,7 +67,7 @@ def _timed(function, prepare, *, repeats: int = 1) -> tuple[float, float]:
     return best_wall, best_cpu
 
 
-def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float]:
+def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float | None]:
     wall, cpu = times
     return {
         "wall_s": round(wall, 6),
@@ -90,7 +92,7 @@ def bench_bullet(
 def bench_engine(
     robot: Robot,
     *,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     time_s: float = 30.0,
     servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
@@ -142,7 +144,7 @@ def bench_engine(
 
 def _bench_one(
     robot: Robot,
-    engine: str,
+    engine: EngineName,
     settings: SimSettings,
     *,
     time_s: float,
@@ -207,7 +209,7 @@ def _bench_one(
         "gait": gait_name,
         "time_step_s": dt,
         "solver_iterations": iterations,
-        "merged_links": sim.merged,
+        "merged_links": getattr(sim, "merged", False),  # planar robots merge nothing
         "bare": _entry(bare_s, time_s),
         "replay": _entry(replay_s, time_s),
         "oscillators": result["oscillators"],
@@ -343,7 +345,7 @@ def fidelity_check(
     *,
     servo: ServoChoice = "futaba3003s",
     time_s: float = FIDELITY_TIME_S,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
 ) -> list[dict[str, Any]]:
     """Speeds of the reference gaits under the fast defaults and the accurate setting.
 
@@ -353,7 +355,7 @@ def fidelity_check(
     from hormodular.sim.episode import evaluate_oscillators
     from hormodular.sim.gaits import wave_oscillators
 
-    def mean_speed(oscillators: list[object], settings: SimSettings) -> float:
+    def mean_speed(oscillators: list[Oscillator], settings: SimSettings) -> float:
         speeds = [
             evaluate_oscillators(
                 robot,

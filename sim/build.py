@@ -71,5 +71,6 @@ def _tripod_view(folder: Path) -> Artifact:
         episode = evaluate_gait(
             robot, table, frequency, time_s=VIEW_SECONDS, record_fps=DEFAULT_FPS
         )
+    assert episode.recording is not None  # record_fps was given
     page = write_viewer_page(folder, viewer_model(robot), episode.recording)
     return Artifact(page, f"3-D replay page of {robot.name}, {VIEW_SECONDS:.0f} s (sim view)")

@@ -22,7 +22,7 @@ import tempfile
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -90,7 +90,7 @@ def import_pybullet():
 
 
 @contextmanager
-def scratch_body(urdf_path: Path) -> Iterator[tuple[object, int, int]]:
+def scratch_body(urdf_path: Path) -> Iterator[tuple[Any, int, int]]:
     """``(pybullet, client, body)``: the URDF loaded with a fixed base in its own client.
 
     For geometric checks (no stepping); the client is disconnected afterwards.
@@ -110,7 +110,7 @@ def scratch_body(urdf_path: Path) -> Iterator[tuple[object, int, int]]:
         p.disconnect(client)
 
 
-def empty_world(p, client: int, settings: SimSettings) -> int:
+def empty_world(p: Any, client: int | None, settings: SimSettings) -> int:
     """Reset ``client`` to gravity, ``settings``' physics and a ground plane; its body id."""
     p.resetSimulation(physicsClientId=client)
     p.setPhysicsEngineParameter(
@@ -356,7 +356,8 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         """A visual checkerboard (10 cm tiles, 3 x 3 m) so motion shows; no physics."""
         p, cid = self._p, self._client
         for shade, rgba in ((0, [0.85, 0.86, 0.82, 1]), (1, [0.55, 0.60, 0.55, 1])):
-            vertices, indices = [], []
+            vertices: list[list[float]] = []
+            indices: list[int] = []
             for i in range(-15, 15):
                 for j in range(-15, 15):
                     if (i + j) % 2 != shade:

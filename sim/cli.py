@@ -7,10 +7,16 @@ import json
 import logging
 import math
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hormodular import argtypes
 from hormodular.sim.episode import ENGINES as ENGINE_NAMES
+
+if TYPE_CHECKING:
+    from hormodular.cad import Servo
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
+    from hormodular.sim.settings import SimSettings
 
 log = logging.getLogger("hormodular.sim")
 
@@ -129,7 +135,7 @@ def _add_episode_options(parser: argparse.ArgumentParser, *, default_time: float
 
 
 # ------------------------------------------------------------------ helpers
-def _servo(args: argparse.Namespace) -> object:
+def _servo(args: argparse.Namespace) -> Servo:
     """The servo of the options, its ``default_pcb`` set to ``--pcb``/``--pcb-file`` if given.
 
     The board travels with the servo, so every module geometry (URDF, simulation,
@@ -147,7 +153,9 @@ def _servo(args: argparse.Namespace) -> object:
     return dataclasses.replace(servo, default_pcb=str(board))
 
 
-def _episode_inputs(args: argparse.Namespace):
+def _episode_inputs(
+    args: argparse.Namespace,
+) -> tuple[Robot, GaitTables, float, SimSettings, Servo, tuple[float, float, float] | None]:
     """(robot, gait table, frequency Hz, settings, servo, wave) from the episode options.
 
     ``wave`` is ``(A, O, Δφ)`` when ``--wave`` was given: open loop it drives module
@@ -316,7 +324,8 @@ def _sim_render(args: argparse.Namespace) -> int:
             "--protocol general and --role-table need --controller hormone", field="--protocol"
         )
     protocol = hormone_protocol(args)
-    robot, gait_table, frequency, settings, servo, wave = _episode_inputs(args)
+    robot, table, frequency, settings, servo, wave = _episode_inputs(args)
+    gait_table: GaitTables | None = table
     role_tables = load_role_tables(args.role_table)
     check_role_tables(robot, role_tables, args.role_table)
     if args.controller == "hormone" and protocol == "general" and not (args.gait or args.wave):

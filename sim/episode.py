@@ -135,7 +135,7 @@ def cached_simulated_robot(
 
 def evaluate_gait(
     robot: Robot,
-    gait_table: GaitTables,
+    gait_table: GaitTables | None,
     frequency_hz: float,
     *,
     time_s: float = 30.0,
@@ -186,6 +186,8 @@ def evaluate_gait(
     if controller == "open-loop":
         from hormodular.controller import oscillators_for, run_open_loop
 
+        if gait_table is None:
+            raise SimError("an open-loop episode needs a gait table", field="gait_table")
         oscillators = oscillators_for(robot, gait_table, frequency_hz)
 
         def drive(interface: RobotInterface) -> tuple[dict[int, int] | None, int | None]:

@@ -50,9 +50,9 @@ def discovery_success(
     *,
     seeds: int = 20,
     robots: Sequence[str] = THESIS_ROBOTS,
-) -> dict[str, dict[str, int]]:
+) -> dict[ProtocolName, dict[str, int]]:
     """``{protocol: {noise: runs with the exact IDs}}`` over ``seeds`` seeds per robot."""
-    counts: dict[str, dict[str, int]] = {"thesis": {}, "general": {}}
+    counts: dict[ProtocolName, dict[str, int]] = {"thesis": {}, "general": {}}
     for name in robots:
         robot = load_robot(name)
         sim = ImuSimulatedRobot(robot)

@@ -13,13 +13,20 @@ library offers a convex inset.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import trimesh
 
 #: Bullet's default margin for convex meshes loaded from URDF (m).
 BULLET_CONVEX_MARGIN_M = 0.001
 
 
-def inset_convex(mesh: object, distance_m: float = BULLET_CONVEX_MARGIN_M) -> object:
+def inset_convex(
+    mesh: trimesh.Trimesh, distance_m: float = BULLET_CONVEX_MARGIN_M
+) -> trimesh.Trimesh:
     """The convex ``trimesh.Trimesh`` ``mesh`` with every face plane moved in by ``distance_m``.
 
     Raises:
@@ -53,6 +60,7 @@ def _interior_point(halfspaces: np.ndarray) -> np.ndarray | None:
         bounds=[(None, None)] * 3 + [(0, None)],
         method="highs",
     )
-    if not result.success or result.x[3] <= 1e-9:
+    if not result.success or result.x is None or result.x[3] <= 1e-9:
         return None
-    return result.x[:3]
+    centre: np.ndarray = result.x[:3]
+    return centre

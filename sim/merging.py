@@ -81,7 +81,10 @@ def rigid_groups(assembly: Assembly) -> dict[BodyKey, int]:
     fixed = [(index[j.parent], index[j.child]) for j in assembly.joints if j.kind == "fixed"]
     rows = [a for a, _ in fixed]
     cols = [b for _, b in fixed]
-    graph = coo_matrix(([1] * len(fixed), (rows, cols)), shape=(len(bodies), len(bodies)))
+    graph = coo_matrix(
+        (np.ones(len(fixed), int), (np.asarray(rows, int), np.asarray(cols, int))),
+        shape=(len(bodies), len(bodies)),
+    )
     _, labels = connected_components(graph, directed=False)
     return {body: int(labels[index[body]]) for body in bodies}
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -115,7 +115,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         #: Largest error whose commanded speed is within the no-load speed (rad).
         self._clip_rad = self.servo.no_load_speed_rad_s / self.servo.p_gain
         self._steps = 0
-        self._renderer = None
+        self._renderer: Any = None  # a mujoco.Renderer once a frame is drawn
         self.reset()
 
     # -------------------------------------------------------- RobotInterface
@@ -196,7 +196,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._renderer.update_scene(self.data, camera)
         return np.asarray(self._renderer.render(), np.uint8).copy()
 
-    def _apply_targets(self, targets_rad: Sequence[float]) -> None:
+    def _apply_targets(self, targets_rad: Sequence[float] | np.ndarray) -> None:
         """All servo targets (radians, index = module) at once, as the replay sets them."""
         self._targets = np.empty(self.joint_count)
         self._targets[self._order] = targets_rad

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,8 @@ from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
 
 if TYPE_CHECKING:
+    import pymunk
+
     from hormodular.robots import Robot
     from hormodular.sim.geometry import PcbChoice, ServoChoice
 
@@ -137,18 +139,18 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
             inertial = combine(inertials)
             com_plane = self._plane(inertial.com_m[None, :])[0]
             moment = float(self.axis @ inertial.inertia_kg_m2 @ self.axis)
-            body = pymunk.Body(inertial.mass_kg, moment)
-            body.position = (float(com_plane[0] + dx), float(com_plane[1] + lift))
+            rigid = pymunk.Body(inertial.mass_kg, moment)
+            rigid.position = (float(com_plane[0] + dx), float(com_plane[1] + lift))
             shapes = []
             for hull in hulls:
                 shape = pymunk.Poly(
-                    body, [tuple(v) for v in (hull - com_plane).tolist()], radius=0.0005
+                    rigid, [tuple(v) for v in (hull - com_plane).tolist()], radius=0.0005
                 )
                 shape.friction = 1.0  # pymunk multiplies: robot 1 x ground = setting
                 shape.elasticity = 0.0
                 shapes.append(shape)
-            space.add(body, *shapes)
-            self._bodies.append(body)
+            space.add(rigid, *shapes)
+            self._bodies.append(rigid)
             self._lateral += inertial.mass_kg * float(inertial.com_m @ self.axis)
             total_mass += inertial.mass_kg
         self._lateral /= total_mass
@@ -162,7 +164,7 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
         ground.friction = s.friction
         ground.elasticity = 0.0
         space.add(ground)
-        self._joints: list[tuple[pymunk.Body, pymunk.Body, float, pymunk.SimpleMotor]] = []
+        self._joints: list[tuple[pymunk.Body, pymunk.Body, float, pymunk.RotaryLimitJoint]] = []
         by_module = {}
         for joint in self.assembly.joints:
             if joint.kind != "revolute":
@@ -198,7 +200,7 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
             (sign, rest, _c_handle(servo, "_constraint"))
             for (_, _, sign, servo), rest in zip(self._joints, self._rest, strict=True)
         ]
-        self._space = space
+        self._space: pymunk.Space | None = space
 
     # -------------------------------------------------------- RobotInterface
     def start(self) -> None:
@@ -267,7 +269,7 @@ class PlanarRobot(SteppedEpisode, RobotInterface):
             gx = to_px(round(com[0], 1) + 0.1 * k, 0.0)[0]
             draw.line([gx, ground_y, gx, ground_y + 6], fill=(90, 100, 85))
         colours = [(40, 40, 40), (255, 102, 0)]
-        first_module = {}
+        first_module: dict[int, int] = {}
         for (module, _), group in self._groups.items():
             first_module[group] = min(module, first_module.get(group, module))
         for index, body in enumerate(self._bodies):
@@ -323,7 +325,7 @@ def _position_getter():
         return lambda body: body.position
 
 
-def _space_stepper(space: object):
+def _space_stepper(space: pymunk.Space) -> tuple[Any, Any]:
     """``(step, handle)`` with ``step(handle, dt)`` advancing the space by ``dt``.
 
     chipmunk's ``cpSpaceStep`` directly: pymunk's ``Space.step`` wrapper (locking and
@@ -332,7 +334,7 @@ def _space_stepper(space: object):
     try:
         from pymunk._chipmunk import lib
 
-        return lib.cpSpaceStep, space._space
+        return lib.cpSpaceStep, space._space  # chipmunk's own handle, not pymunk API
     except (ImportError, AttributeError):  # pragma: no cover - other pymunk layouts
         return (lambda s, dt: s.step(dt)), space
 

@@ -42,6 +42,7 @@ from hormodular.sim.settings import SimSettings
 
 if TYPE_CHECKING:
     from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables
     from hormodular.sim.geometry import ServoChoice
 
 
@@ -309,7 +310,7 @@ def run_scenario(
     )
     try:
         if protocol == "general":
-            tables: object = bundled_role_library()
+            tables: GaitTables = bundled_role_library()
             frequencies = FrequencyTable({})
         else:
             tables, frequencies = bundled_gait_tables(), bundled_frequency_table()

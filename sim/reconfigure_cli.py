@@ -16,9 +16,13 @@ import logging
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options, check_role_tables
+
+if TYPE_CHECKING:
+    from hormodular.controller import ProtocolName
 
 log = logging.getLogger("hormodular.sim")
 
@@ -76,7 +80,7 @@ def _add_imu_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def hormone_protocol(args: argparse.Namespace) -> str:
+def hormone_protocol(args: argparse.Namespace) -> ProtocolName:
     """The protocol of a ``--controller hormone`` run: ``--protocol``, else general.
 
     Raises:
@@ -267,5 +271,5 @@ def list_scenarios(*, json_output: bool = False) -> int:
         return 0
     for row in rows:
         print(f"{row['name']}: {row['robot']}, {row['time_s']:g} s, {row['events']} event(s)")
-        print(textwrap.indent(textwrap.fill(row["description"], 86), "  "))
+        print(textwrap.indent(textwrap.fill(str(row["description"]), 86), "  "))
     return 0

@@ -128,7 +128,7 @@ class SteppedEpisode:
         """Simulated seconds since start/reset."""
         return self._steps * self._dt
 
-    def travelled_distance(self) -> float | None:
+    def travelled_distance(self) -> float:
         """XY distance (m) of the centre of mass from where the episode started."""
         return xy_distance(self._start_com, self.centre_of_mass())
 

@@ -250,6 +250,7 @@ def recording_from_json(document: object, *, source: str = "recording") -> Recor
     for key, value in (("joint_count", joint_count), ("root_module", root)):
         if not isinstance(value, int) or isinstance(value, bool) or value < 0:
             raise fail(key, f"must be a non-negative integer, got {value!r}")
+    assert isinstance(joint_count, int) and isinstance(root, int)  # checked just above
     if joint_count < 1 or root >= joint_count:
         raise fail("root_module", f"needs 0 <= root_module < joint_count ({joint_count})")
     times = _array(document, "t", (None,), fail)
@@ -277,7 +278,7 @@ def _array(document: dict, key: str, shape: tuple[int | None, ...], fail) -> np.
         values = np.asarray(document[key], dtype=float)
     except (TypeError, ValueError):
         raise fail(key, "must be an array of numbers") from None
-    if len(shape) == 2 and values.size == 0:
+    if len(shape) == 2 and values.size == 0 and shape[1] is not None:
         values = values.reshape(0, shape[1])
     expected = "x".join("n" if s is None else str(s) for s in shape)
     if values.ndim != len(shape) or any(

@@ -76,7 +76,7 @@ class _Recording(RobotInterface):
 
 def render_episode(
     robot: Robot,
-    gait_table: GaitTables,
+    gait_table: GaitTables | None,
     frequency_hz: float,
     out: Path,
     *,
@@ -128,7 +128,12 @@ def render_episode(
         run = controller_robot.run(time_s)
         ids, configuration_id = dict(run.ids), run.configuration_id
     else:
-        drive = oscillators or oscillators_for(robot, gait_table, frequency_hz)
+        if oscillators:
+            drive: Sequence[Oscillator] = oscillators
+        elif gait_table is not None:
+            drive = oscillators_for(robot, gait_table, frequency_hz)
+        else:
+            raise SimError("an open-loop episode needs a gait table", field="gait_table")
         run_open_loop(recording, list(drive), time_s)
     distance = float(sim.travelled_distance())
     wall = time.perf_counter() - start

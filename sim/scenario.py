@@ -168,8 +168,8 @@ def parse_scenario(text: str, *, source: str = "<text>") -> Scenario:
     except RobotFileError as error:
         raise ScenarioError(f"robot: {error.problem}", source=source, field="robot") from None
     time_s = _positive(data["time_s"], source, "time_s")
-    protocol = str(data.get("protocol", "general"))
-    if protocol not in ("general", "thesis"):
+    protocol = data.get("protocol", "general")
+    if protocol != "general" and protocol != "thesis":
         raise ScenarioError(
             f"protocol must be general or thesis, got {protocol!r}", source=source, field="protocol"
         )
@@ -207,8 +207,13 @@ def parse_scenario(text: str, *, source: str = "<text>") -> Scenario:
 
 
 def _positive(value: object, source: str, field: str, *, allow_zero: bool = False) -> float:
-    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    if not ok or value < 0 or (value == 0 and not allow_zero):
+    if (
+        not isinstance(value, int | float)
+        or isinstance(value, bool)
+        or not math.isfinite(value)
+        or value < 0
+        or (value == 0 and not allow_zero)
+    ):
         bound = ">= 0" if allow_zero else "> 0"
         raise ScenarioError(f"must be a number {bound}, got {value!r}", source=source, field=field)
     return float(value)

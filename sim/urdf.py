@@ -65,7 +65,9 @@ def mesh_files(geometry: ModuleGeometry) -> dict[str, Any]:
             files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}_collision_{k}.stl"] = inset_convex(
                 piece
             )
-        hull = inset_convex(trimesh.util.concatenate(list(part.collision)).convex_hull)
+        merged = trimesh.util.concatenate(list(part.collision))
+        assert isinstance(merged, trimesh.Trimesh)  # meshes concatenate to a mesh
+        hull = inset_convex(merged.convex_hull)
         files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}_hull.stl"] = hull
     _MESH_FILES[id(geometry)] = (geometry, files)
     return files

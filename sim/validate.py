@@ -23,10 +23,14 @@ def inertial_problems(urdf_path: Path) -> list[str]:
         if inertial is None:
             problems.append(f"link {name}: no <inertial>")
             continue
-        mass = float(inertial.find("mass").get("value"))
+        mass_element, inertia_element = inertial.find("mass"), inertial.find("inertia")
+        if mass_element is None or inertia_element is None:
+            problems.append(f"link {name}: <inertial> without <mass> or <inertia>")
+            continue
+        mass = float(mass_element.get("value", "nan"))
         if not mass > 0:
             problems.append(f"link {name}: mass {mass} is not positive")
-        i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
+        i = {k: float(v) for k, v in inertia_element.attrib.items()}
         tensor = np.array(
             [
                 [i["ixx"], i["ixy"], i["ixz"]],
