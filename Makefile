@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: all system venv build test lint format check-size clean
+.PHONY: all system venv build test lint typecheck format check-size clean
 
 all: system venv build
 
@@ -26,6 +26,11 @@ build: venv
 lint: venv
 	$(BIN)/python -m ruff check .
 	$(BIN)/python -m ruff format --check .
+	$(BIN)/python scripts/typecheck.py
+
+# mypy alone (strict for the core; see [tool.mypy] in pyproject.toml); cached in .mypy_cache
+typecheck: venv
+	$(BIN)/python scripts/typecheck.py
 
 format: venv
 	$(BIN)/python -m ruff format .

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -56,7 +57,7 @@ def webgl_browser(tmp_path: Path):
 
     if not (CHROMIUM.exists() and CHROMEDRIVER.exists()):
         pytest.fail("Debian's chromium and chromium-driver are needed")
-    drivers = []
+    drivers: list[Any] = []
 
     def make(width: int = 1280, height: int = 900, *, downloads: Path | None = None):
         options = webdriver.ChromeOptions()

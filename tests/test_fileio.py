@@ -27,5 +27,5 @@ def test_mode_follows_the_process_umask(tmp_path: Path) -> None:
 
 def test_failed_write_leaves_no_temporary(tmp_path: Path) -> None:
     with pytest.raises(TypeError):
-        write_bytes_atomic(tmp_path / "g.bin", "not bytes")
+        write_bytes_atomic(tmp_path / "g.bin", "not bytes")  # type: ignore[arg-type]  # the error under test
     assert list(tmp_path.iterdir()) == []

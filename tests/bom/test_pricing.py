@@ -163,7 +163,12 @@ def test_csv_and_json_totals_agree() -> None:
     # Lines in both formats extend to the same exact sum per assembly.
     for assembly in subtotals:
         csv_sum = sum(
-            Decimal(r["total"]) for r in rows if r["kind"] == "line" and r["assembly"] == assembly
+            (
+                Decimal(r["total"])
+                for r in rows
+                if r["kind"] == "line" and r["assembly"] == assembly
+            ),
+            Decimal(0),
         )
         json_sum = sum(Decimal(ln["total"]) for ln in data["lines"] if ln["assembly"] == assembly)
         assert csv_sum == json_sum

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from hormodular.controller import ControllerError, HormoneNetwork
+from hormodular.controller import ControllerError, HormoneNetwork, ProtocolName
 from hormodular.controller.concurrent import (
     ClockConditions,
     ConcurrentSettings,
@@ -13,12 +13,12 @@ from hormodular.controller.concurrent import (
     lock_step_keys,
     run_concurrent,
 )
-from hormodular.robots import Robot, load_robot
+from hormodular.robots import Link, Robot, load_robot
 
 CLOCKS = ClockConditions(drift=0.05, jitter_s=0.01)
 
 
-def _tripod_plus_limb() -> tuple[Robot, Robot, object]:
+def _tripod_plus_limb() -> tuple[Robot, Robot, Link]:
     """The quad, and the quad with its front limb (modules 7, 8) not yet attached."""
     quad = load_robot("MultiDof-9-quad")
     (front,) = [link for link in quad.links if link.module == 0 and link.connector == 0]
@@ -28,7 +28,7 @@ def _tripod_plus_limb() -> tuple[Robot, Robot, object]:
 
 @pytest.mark.parametrize("protocol", ["thesis", "general"])
 @pytest.mark.parametrize("name", ["MultiDof-7-tripod", "MultiDof-11-2"])
-def test_converges_with_drift_and_jitter(protocol: str, name: str) -> None:
+def test_converges_with_drift_and_jitter(protocol: ProtocolName, name: str) -> None:
     settings = ConcurrentSettings(duration_s=4.0, clock=CLOCKS, seed=4)
     result = run_concurrent(load_robot(name), protocol=protocol, settings=settings)
     assert result.stable
@@ -87,7 +87,7 @@ def test_lifetimes_ride_out_loss() -> None:
 
 
 @pytest.mark.parametrize("protocol", ["thesis", "general"])
-def test_detached_limb_is_forgotten(protocol: str) -> None:
+def test_detached_limb_is_forgotten(protocol: ProtocolName) -> None:
     quad, apart, front = _tripod_plus_limb()
     result = run_concurrent(
         quad,

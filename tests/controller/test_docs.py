@@ -23,7 +23,8 @@ def _examples() -> list[tuple[str, str, list[str]]]:
     examples = []
     for page in PAGES:
         for block in _BLOCK.findall((DOCS / page).read_text()):
-            command, output = None, []
+            command: str | None = None
+            output: list[str] = []
             for line in block.splitlines():
                 if line.startswith("$ "):
                     if command is not None:

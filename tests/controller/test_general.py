@@ -29,7 +29,7 @@ THESIS = ["MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2"]
 
 def _labelled_graph(robot: Robot) -> nx.DiGraph:
     """Both directions of every link, labelled (local connector, remote connector, rel)."""
-    graph = nx.DiGraph()
+    graph: nx.DiGraph[int] = nx.DiGraph()
     graph.add_nodes_from(range(robot.module_count))
     orientation = {m.index: Orientation(*m.orientation_deg) for m in robot.modules}
     for link in robot.links:

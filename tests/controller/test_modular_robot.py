@@ -16,12 +16,14 @@ from hormodular.controller import (
     GaitTableError,
     KinematicRobotInterface,
     ModularRobot,
+    ProtocolName,
     SinusoidalOscillator,
     bundled_frequency_table,
     bundled_gait_tables,
     oscillators_for,
     run_open_loop,
 )
+from hormodular.controller.role_table import GaitTables
 from hormodular.robots import load_robot
 
 # Thesis table 7.2, module 4 (final ID 83523); frequency of configuration 1 (bundled).
@@ -105,10 +107,11 @@ def test_general_protocol_drives_the_same_gait(name: str) -> None:
 
     robot = load_robot(name)
     runs = {}
-    for protocol, tables in (
+    cases: tuple[tuple[ProtocolName, GaitTables], ...] = (
         ("thesis", bundled_gait_tables()),
         ("general", bundled_role_library()),
-    ):
+    )
+    for protocol, tables in cases:
         interface = KinematicRobotInterface(robot.joint_count, record=True)
         controller = ModularRobot(
             robot, interface, tables, bundled_frequency_table(), protocol=protocol
@@ -159,7 +162,7 @@ class _NoisyImu(KinematicRobotInterface):
 
 
 @pytest.mark.parametrize("protocol", ["thesis", "general"])
-def test_imu_orientations_give_the_same_ids(protocol: str) -> None:
+def test_imu_orientations_give_the_same_ids(protocol: ProtocolName) -> None:
     for name in ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2"):
         robot = load_robot(name)
         controller = ModularRobot(

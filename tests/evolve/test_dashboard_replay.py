@@ -6,9 +6,11 @@ Set ``HORMODULAR_SCREENSHOT_DIR=docs/img`` to also save the documentation screen
 from __future__ import annotations
 
 import base64
+import functools
 import io
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -116,7 +118,7 @@ def test_the_best_gait_replays_in_3d_and_the_runs_table_fits(webgl_browser, tmp_
         shots = os.environ.get("HORMODULAR_SCREENSHOT_DIR")
         for width in (1280, 800):
             driver.set_window_size(width, 1000)
-            wait.until(lambda d, w=width: d.execute_script("return window.innerWidth") <= w)
+            wait.until(functools.partial(_inner_width_at_most, width=width))
             overflow = _overflow(driver)
             assert overflow["table"] <= 0.5 and overflow["best"] <= 0.5, (width, overflow)
             assert overflow["scroll"] <= 0 and overflow["page"] <= 0, (width, overflow)
@@ -140,3 +142,8 @@ def test_the_best_gait_replays_in_3d_and_the_runs_table_fits(webgl_browser, tmp_
         assert driver.execute_script("return window.HormodularViewer.instances.length") == 1
     finally:
         service.stop()
+
+
+def _inner_width_at_most(driver: Any, *, width: int) -> bool:
+    """The browser window's ``innerWidth`` has shrunk to ``width`` px."""
+    return bool(driver.execute_script("return window.innerWidth") <= width)

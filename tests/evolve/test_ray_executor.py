@@ -16,6 +16,7 @@ import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -28,7 +29,13 @@ from .test_store import free_port
 
 pytestmark = pytest.mark.slow
 
-SPEC = {"robot": "MultiDof-7-tripod", "population": 6, "generations": 2, "time_s": 1.0, "seed": 8}
+SPEC: dict[str, Any] = {
+    "robot": "MultiDof-7-tripod",
+    "population": 6,
+    "generations": 2,
+    "time_s": 1.0,
+    "seed": 8,
+}
 
 
 class RayHead:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -54,7 +55,12 @@ def crashing_speed(task: EvaluationTask) -> float:
 
 
 def _spec(**overrides) -> RunSpec:
-    values = {"robot": "MultiDof-7-tripod", "population": 8, "generations": 6, "time_s": 1.0}
+    values: dict[str, Any] = {
+        "robot": "MultiDof-7-tripod",
+        "population": 8,
+        "generations": 6,
+        "time_s": 1.0,
+    }
     values.update(overrides)
     return RunSpec(**values)
 

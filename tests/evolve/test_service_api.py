@@ -10,6 +10,7 @@ import json
 import re
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
@@ -22,7 +23,7 @@ TOKEN = "s3cret-token"
 TINY = {"robot": "MultiDof-7-tripod", "population": 6, "generations": 2, "time_s": 1.0, "seed": 3}
 
 
-def make_client(tmp_path: Path, db_url: str | None = None, **overrides: object) -> TestClient:
+def make_client(tmp_path: Path, db_url: str | None = None, **overrides: Any) -> TestClient:
     """A service on a fresh SQLite file (or ``db_url``) that queues runs but never starts one."""
     settings = ServiceSettings(
         db_url=db_url or f"sqlite:///{tmp_path / 'service.db'}",

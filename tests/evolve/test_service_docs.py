@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -41,7 +42,9 @@ def test_every_documented_option_exists() -> None:
 
     parser = argparse.ArgumentParser()
     register_service(parser.add_subparsers())
-    serve = parser._subparsers._group_actions[0].choices["serve"]
+    commands = parser._subparsers._group_actions[0]
+    assert isinstance(commands, argparse._SubParsersAction)
+    serve = commands.choices["serve"]
     known = {option for action in serve._actions for option in action.option_strings}
     documented = set(re.findall(r"`(--[a-z-]+)`", DOC.read_text()))
     assert documented - known == set()
@@ -57,7 +60,7 @@ NUMBERS |= {"best_speed_cm_s", "mean_speed_cm_s", "population", "generations"}
 REL_TOLERANCE = 1e-3
 
 
-def same_numbers(documented: object, actual: object) -> None:
+def same_numbers(documented: Any, actual: Any) -> None:
     """The values of :data:`NUMBERS` keys (in nested JSON and SSE payloads) agree."""
     if isinstance(documented, list):
         for want, got in zip(documented, actual, strict=True):

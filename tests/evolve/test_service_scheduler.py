@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -38,9 +39,13 @@ def module_count(task: EvaluationTask) -> int:
     return len(load_robot(task.robot).modules)
 
 
-def spec(generations: int = 3, **changes: object) -> dict:
+def spec(generations: int = 3, **changes: Any) -> dict[str, Any]:
     """A stored run request."""
-    base = {"robot": "MultiDof-7-tripod", "population": 6, "generations": generations}
+    base: dict[str, Any] = {
+        "robot": "MultiDof-7-tripod",
+        "population": 6,
+        "generations": generations,
+    }
     return RunSpec(**{**base, "time_s": 1.0, "seed": 4, **changes}).to_dict()
 
 

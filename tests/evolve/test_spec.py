@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -27,7 +28,12 @@ from hormodular.evolve import EvolveError, RunSpec
     ],
 )
 def test_bad_fields_are_named(overrides: dict, field: str) -> None:
-    values = {"robot": "MultiDof-7-tripod", "population": 8, "generations": 2, "time_s": 1.0}
+    values: dict[str, Any] = {
+        "robot": "MultiDof-7-tripod",
+        "population": 8,
+        "generations": 2,
+        "time_s": 1.0,
+    }
     values.update(overrides)
     with pytest.raises(EvolveError) as error:
         RunSpec(**values)
@@ -77,7 +83,8 @@ def test_the_named_servo_is_the_one_simulated(tmp_path: Path) -> None:
 
     servo, board = _mg90s_files(tmp_path)
     speeds = []
-    for extra in ({}, {"servo": str(servo), "pcb": str(board)}):
+    extras: tuple[dict[str, Any], ...] = ({}, {"servo": str(servo), "pcb": str(board)})
+    for extra in extras:
         spec = RunSpec(robot="Kusanagi-2", population=4, time_s=1.0, **extra)
         genome = GaitGenome.for_robot(spec.load_robot(), spec.resolved_bounds)
         task = make_task(genome, np.full(genome.dim, 0.5), spec)

@@ -14,6 +14,7 @@ import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -62,23 +63,31 @@ class PostgresCluster:
         """initdb, start the server and wait until it accepts connections."""
         if not (POSTGRES_BIN / "postgres").exists():
             pytest.fail(f"PostgreSQL 15 is not installed in {POSTGRES_BIN}")
-        run_as: dict[str, str] = {}
+        run_as: dict[str, Any] = {}
         if os.geteuid() == 0:
             shutil.chown(self.folder, user="postgres", group="postgres")
             run_as = {"user": "postgres", "group": "postgres"}
         data = self.folder / "data"
+        initdb: list[str | Path] = [POSTGRES_BIN / "initdb", "-D", data, "-U", "postgres"]
         subprocess.run(
-            [POSTGRES_BIN / "initdb", "-D", data, "-U", "postgres", "--auth=trust", "--no-sync"],
+            [*initdb, "--auth=trust", "--no-sync"],
             check=True,
             capture_output=True,
             **run_as,
         )
-        command = [POSTGRES_BIN / "postgres", "-D", data, "-p", str(self.port), "-k", self.folder]
+        command: list[str | Path] = [POSTGRES_BIN / "postgres", "-D", data, "-p", str(self.port)]
+        command += ["-k", self.folder]
         command += ["-c", "listen_addresses=127.0.0.1", "-c", "fsync=off"]
         self.process = subprocess.Popen(
             command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **run_as
         )
-        ready = [POSTGRES_BIN / "pg_isready", "-h", "127.0.0.1", "-p", str(self.port)]
+        ready: list[str | Path] = [
+            POSTGRES_BIN / "pg_isready",
+            "-h",
+            "127.0.0.1",
+            "-p",
+            str(self.port),
+        ]
         deadline = time.monotonic() + 30
         while subprocess.run(ready, capture_output=True).returncode != 0:
             if self.process.poll() is not None or time.monotonic() > deadline:

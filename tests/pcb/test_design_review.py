@@ -38,7 +38,7 @@ def ipc2221_width_mm(current_a: float, rise_c: float, copper_oz: float) -> float
     return area_mil2 / (1.378 * copper_oz) * 0.0254
 
 
-def _mm(value: int) -> float:
+def _mm(value: float) -> float:
     return pcbnew.ToMM(value)
 
 

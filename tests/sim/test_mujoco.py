@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import Any
 
 import numpy as np
 import pytest
@@ -30,7 +31,7 @@ mujoco = import_mujoco()  # sets MUJOCO_GL first, so that later renders find EGL
 HINGE_HEIGHT_M = {"futaba3003s": 0.0275, "towerpro-sg90": 0.019}
 
 
-def _urdf_in_mujoco(robot, servo: str) -> mujoco.MjModel:
+def _urdf_in_mujoco(robot, servo: str) -> Any:  # a mujoco.MjModel (mujoco ships no types)
     """The project's URDF compiled by MuJoCo's URDF reader, plus a ``<mujoco>`` block.
 
     The block keeps the links bolted to the fixed root as bodies (MuJoCo would fuse them

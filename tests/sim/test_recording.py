@@ -83,9 +83,11 @@ def test_recorded_frames_pose_the_engines_robot(engine, robot_name, tmp_path):
 
 def _check_link_frames(urdf: yourdfpy.URDF, loaded, robot) -> None:
     """The last frame puts every URDF link where PyBullet has it (exact up to rounding)."""
+    from hormodular.sim.bullet import SimulatedRobot
     from hormodular.sim.episode import cached_simulated_robot
 
     sim = cached_simulated_robot(robot, engine="bullet", servo="futaba3003s", settings=None)
+    assert isinstance(sim, SimulatedRobot)
     p, client, body = sim._p, sim.client, sim.body
     urdf.update_cfg({f"joint{i}": np.radians(a) for i, a in enumerate(loaded.joints_deg[-1])})
     world = np.eye(4)

@@ -21,6 +21,7 @@ from selenium.webdriver.support.select import Select
 from selenium.webdriver.support.ui import WebDriverWait
 
 from hormodular.robots import load_robot
+from hormodular.sim.bullet import SimulatedRobot
 from hormodular.sim.episode import cached_simulated_robot, evaluate_gait
 from hormodular.sim.gaits import default_gait
 from hormodular.sim.viewer import viewer_model, write_viewer_page
@@ -40,6 +41,7 @@ def page(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict[str, np.n
         warnings.simplefilter("ignore")
         episode = evaluate_gait(robot, table, frequency, time_s=SECONDS, record_fps=25)
     sim = cached_simulated_robot(robot, engine="bullet", servo="futaba3003s", settings=None)
+    assert isinstance(sim, SimulatedRobot)
     p, client, body = sim._p, sim.client, sim.body
     frames = {}
     for j in range(p.getNumJoints(body, physicsClientId=client)):
