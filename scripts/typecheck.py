@@ -24,22 +24,35 @@ EXTRA_TARGETS = ("tests", "scripts")
 
 
 def package_dirs() -> dict[str, Path]:
-    """Return `{subpackage: folder}` from pyproject's package-dir map (`robots` -> `robots/`)."""
+    """Return `{subpackage: folder}` from pyproject's package-dir map (`robots` -> `robots/`).
+
+    Nested packages must sit in their parent's folder (`hormodular.evolve.service` in
+    `evolve/service/`): the link of the parent brings them along.
+    """
     config = tomllib.loads((ROOT / "pyproject.toml").read_text())
-    mapping = config["tool"]["setuptools"]["package-dir"]
+    mapping: dict[str, str] = config["tool"]["setuptools"]["package-dir"]
     prefix = PACKAGE + "."
-    return {
-        name[len(prefix) :]: ROOT / folder
-        for name, folder in mapping.items()
-        if name.startswith(prefix)
-    }
+    top: dict[str, Path] = {}
+    for name, folder in mapping.items():
+        if not name.startswith(prefix):
+            continue
+        parent, _, child = name.rpartition(".")
+        if parent == PACKAGE:
+            top[child] = ROOT / folder
+        elif parent in mapping and Path(mapping[parent]) / child != Path(folder):
+            raise SystemExit(f"typecheck: {name} is not in its parent package's folder")
+    return top
 
 
 def link_tree() -> Path:
     """(Re)build the link tree and return its package folder."""
     top = TREE / PACKAGE
     top.mkdir(parents=True, exist_ok=True)
-    wanted: dict[str, Path] = {p.name: p for p in (ROOT / PACKAGE).iterdir() if p.suffix == ".py"}
+    wanted: dict[str, Path] = {
+        p.name: p
+        for p in (ROOT / PACKAGE).iterdir()
+        if p.suffix == ".py" or (p.is_dir() and (p / "__init__.py").exists())
+    }
     wanted.update(package_dirs())
     for entry in top.iterdir():
         if (

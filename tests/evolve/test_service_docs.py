@@ -13,7 +13,7 @@ from typing import Any
 
 import pytest
 
-from hormodular.evolve.servicecli import register_service
+from hormodular.evolve.service.cli import register_service
 
 from .test_service_runs import ServiceProcess
 
