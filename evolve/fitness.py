@@ -136,7 +136,7 @@ def evaluate_individual(
     return _scored(episode, robot, frequency_hz)
 
 
-def _scored(episode: Episode, robot: object, frequency_hz: float) -> float:
+def _scored(episode: Episode, robot: str | Robot, frequency_hz: float) -> float:
     """The episode's speed in cm/s, or ``nan`` (logged) when its simulation failed."""
     speed = float(episode.speed_cm_s)
     if episode.failed or not math.isfinite(speed):

@@ -13,6 +13,7 @@ import hashlib
 import math
 import warnings
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -246,7 +247,7 @@ def num_text(value: float) -> str:
     return f"{float(value):.9g}"
 
 
-def vector_text(values: object) -> str:
+def vector_text(values: Sequence[float] | np.ndarray) -> str:
     """A vector as space-separated numbers (never ``-0``)."""
     return " ".join(num_text(v + 0.0) for v in np.asarray(values, float).tolist())
 

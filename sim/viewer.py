@@ -16,6 +16,7 @@ import functools
 import html
 import json
 import shutil
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -171,5 +172,5 @@ _PAGE = """<!doctype html>
 """
 
 
-def _floats(values: object) -> list[float]:
+def _floats(values: Sequence[float] | np.ndarray) -> list[float]:
     return [round(float(v) + 0.0, 9) for v in np.asarray(values, float).reshape(-1)]
