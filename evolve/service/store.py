@@ -2,8 +2,9 @@
 
 One store holds every run of a service: its request, its status, one row per completed
 generation, the evolution state to resume from and the best gait found so far.
-Implementation: :class:`~hormodular.evolve.service.sqlstore.SqlRunStore` (SQLite or
-PostgreSQL, durable).
+Implementations: :class:`~hormodular.evolve.service.sqlstore.SqlRunStore` (SQLite or
+PostgreSQL, durable) and :class:`~hormodular.evolve.service.memstore.MemoryRunStore` (one
+process, nothing survives it).
 """
 
 from __future__ import annotations
@@ -28,9 +29,22 @@ class StoreError(HormodularError):
     """The database URL is unusable or the database cannot be opened."""
 
 
+class StoreUnavailable(StoreError):
+    """The database cannot be reached right now (server down, restarting, connection lost).
+
+    Transient: the same call may succeed later. Nothing was written, except that a write whose
+    connection was lost while committing may have been committed.
+    """
+
+
 def new_owner_id() -> str:
     """An id naming this process as the owner of the runs it executes: ``host:pid:random``."""
     return f"{socket.gethostname()}:{os.getpid()}:{uuid.uuid4().hex[:8]}"
+
+
+def new_run_id() -> str:
+    """A fresh run id: 12 hexadecimal digits."""
+    return uuid.uuid4().hex[:12]
 
 
 def owner_is_dead(owner: str) -> bool:
@@ -122,7 +136,8 @@ class RunStore(ABC):
     writer until it finishes or releases it, or its lease (refreshed by :meth:`heartbeat`)
     expires. Every write of a run checks the owner, so a run is never advanced by two
     processes. :meth:`commit_generation` is atomic: after a crash a run holds either all of a
-    generation (history row, state, best gait) or none of it.
+    generation (history row, state, best gait) or none of it. Any method may raise
+    :class:`StoreUnavailable` while the database cannot be reached.
     """
 
     #: What holds the runs: ``"sqlite"``, ``"postgresql"`` or ``"memory"`` (``/api/health``).

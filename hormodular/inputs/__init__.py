@@ -25,6 +25,8 @@ from pydantic import BaseModel
 from hormodular.errors import HormodularError
 from hormodular.inputs.model import (
     Flag,
+    FreeText,
+    FromText,
     InputModel,
     Integer,
     NonNegative,
@@ -36,7 +38,7 @@ from hormodular.inputs.model import (
     raise_problems,
     validate,
 )
-from hormodular.inputs.octave import parse_rows, whole_number
+from hormodular.inputs.octave import parse_keyed_rows, parse_rows, whole_number
 from hormodular.inputs.parse import (
     TOML_SUFFIXES,
     check_depth,
@@ -58,6 +60,8 @@ __all__ = [
     "DEFAULT_LIMITS",
     "TOML_SUFFIXES",
     "Flag",
+    "FreeText",
+    "FromText",
     "InputModel",
     "Integer",
     "Limits",
@@ -72,6 +76,7 @@ __all__ = [
     "load_data",
     "load_document",
     "parse_document",
+    "parse_keyed_rows",
     "parse_rows",
     "parse_toml",
     "parse_xml",
