@@ -93,6 +93,7 @@ def test_make_lint_runs_the_type_checker() -> None:
     assert re.search(r"^test:.*\blint\b", makefile, re.M)
 
 
+@pytest.mark.slow  # a mypy run: seconds with make lint's cache, about a minute of CPU without
 def test_the_checker_fails_on_a_type_error(tmp_path: Path) -> None:
     """mypy with the project's settings resolves ``hormodular.*`` and reports a wrong type."""
     _typecheck_script().link_tree()
