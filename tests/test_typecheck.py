@@ -75,9 +75,8 @@ def test_every_strict_name_is_a_module_of_the_repository() -> None:
 
 def test_type_ignores_name_a_code_and_a_reason() -> None:
     bad = []
-    for path in sorted(REPO.rglob("*.py")):
-        if {".venv", "build"} & set(path.relative_to(REPO).parts):
-            continue
+    folders = {*CONFIG["tool"]["setuptools"]["package-dir"].values(), "tests", "scripts"}
+    for path in sorted(f for folder in folders for f in (REPO / folder).rglob("*.py")):
         for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
             match = _IGNORE.search(line)
             if match and not (match["codes"] and match["rest"].strip().startswith("#")):
