@@ -45,7 +45,7 @@ class PostgresServer:
     def __init__(self) -> None:
         self.folder = Path(tempfile.mkdtemp(prefix="hm-pg-"))
         self.port = free_port()
-        self.process: subprocess.Popen[bytes] | None = None
+        self.process: subprocess.Popen[Any] | None = None
         self.user = "postgres" if os.geteuid() == 0 else pwd.getpwuid(os.geteuid()).pw_name
         self._run_as: dict[str, Any] = {}
         if os.geteuid() == 0:
@@ -67,15 +67,22 @@ class PostgresServer:
         if not (POSTGRES_BIN / "postgres").exists():
             raise PostgresError(f"PostgreSQL 15 is not installed in {POSTGRES_BIN}")
         if not self.data.exists():
-            initdb = [POSTGRES_BIN / "initdb", "-D", self.data, "-U", "postgres"]
+            initdb: list[str | Path] = [POSTGRES_BIN / "initdb", "-D", self.data, "-U", "postgres"]
             initdb += ["--auth=trust", "--no-sync"]
             subprocess.run(initdb, check=True, capture_output=True, **self._run_as)
-        command = [POSTGRES_BIN / "postgres", "-D", self.data, "-p", str(self.port)]
+        command: list[str | Path] = [
+            POSTGRES_BIN / "postgres",
+            "-D",
+            self.data,
+            "-p",
+            str(self.port),
+        ]
         command += ["-k", self.folder, "-c", "listen_addresses=127.0.0.1", "-c", "fsync=off"]
         log = open(self.folder / "server.log", "ab")
         self.process = subprocess.Popen(command, stdout=log, stderr=log, **self._run_as)
         log.close()
-        ready = [POSTGRES_BIN / "pg_isready", "-h", "127.0.0.1", "-p", str(self.port)]
+        ready: list[str | Path] = [POSTGRES_BIN / "pg_isready", "-h", "127.0.0.1"]
+        ready += ["-p", str(self.port)]
         deadline = time.monotonic() + timeout_s
         while subprocess.run(ready, capture_output=True).returncode != 0:
             if self.process.poll() is not None or time.monotonic() > deadline:

@@ -137,6 +137,7 @@ def build_parts(
     assembly = trimesh.util.concatenate(
         [module.lower_mesh(), module.upper_mesh(), module.servo_placeholder(), *hardware]
     )
+    assert isinstance(assembly, trimesh.Trimesh)  # meshes concatenate to a mesh
     files["assembly.stl"] = stl_bytes(assembly)
     # Each half in assembly pose (module frame, mm): the simulator's visual meshes.
     visual = {"lower": "visual/lower.stl", "servo": "visual/servo.stl"}

@@ -6,12 +6,18 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from hormodular import argtypes
 from hormodular.controller.cli import add_protocol_options, check_role_tables
 
+if TYPE_CHECKING:
+    from hormodular.controller import FrequencyTable, ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.robots import Robot
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``firmware`` and ``robot`` command groups."""
     firmware = subparsers.add_parser("firmware", help="build and emulate the board firmware")
     commands = firmware.add_subparsers(dest="firmware_command", metavar="COMMAND")
@@ -184,14 +190,14 @@ def run_emulate(args: argparse.Namespace) -> int:
     return 0  # not reached
 
 
-def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> float:
+def _frequency_for(robot: Robot, gait_source: str, frequency: float | None) -> float:
     """The given frequency, or the bundled one of the robot's configuration."""
     if frequency is not None:
         return frequency
     from hormodular.controller import bundled_frequency_table, discover
     from hormodular.firmware.errors import FirmwareError
 
-    discovery = discover(robot, protocol="thesis")  # type: ignore[arg-type]  # the table's key
+    discovery = discover(robot, protocol="thesis")  # the table's key
     table = bundled_frequency_table()
     if discovery.configuration_id is None or discovery.configuration_id not in table:
         raise FirmwareError(
@@ -202,7 +208,9 @@ def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> 
     return table.lookup(discovery.configuration_id)
 
 
-def _hormone_tables(args: argparse.Namespace, robot: object) -> tuple[str, object, object]:
+def _hormone_tables(
+    args: argparse.Namespace, robot: Robot
+) -> tuple[ProtocolName, GaitTables, FrequencyTable]:
     """``(protocol, gait tables, frequency table)`` of ``robot run --controller hormone``.
 
     General (default): the bundled role tables and the ``--role-table`` files; thesis:
@@ -244,7 +252,7 @@ def run_robot(args: argparse.Namespace) -> int:
     from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
-    summary: dict[str, object] = {"robot": robot.name, "port": args.port, "seconds": args.time}
+    summary: dict[str, Any] = {"robot": robot.name, "port": args.port, "seconds": args.time}
     oscillators = None
     if args.gait is not None:  # everything slow happens before the link opens
         if args.protocol == "general" or args.role_table:
@@ -271,7 +279,7 @@ def run_robot(args: argparse.Namespace) -> int:
             controller = ModularRobot(
                 robot,
                 interface,
-                tables,  # type: ignore[arg-type]
+                tables,
                 frequencies,
                 t_step=args.step,
                 protocol=protocol,
@@ -288,7 +296,7 @@ def run_robot(args: argparse.Namespace) -> int:
             updates_dropped=interface.updates_dropped,
             board=interface.status(),
         )
-    failed = summary["board"].get("relay_failed", 0)  # type: ignore[union-attr]
+    failed = summary["board"].get("relay_failed", 0)
     if failed:
         print(
             f"warning: {failed} relay(s) to the slave board failed (joints 8.. did not all "
@@ -299,7 +307,7 @@ def run_robot(args: argparse.Namespace) -> int:
         print(json.dumps(summary))
     else:
         board = summary["board"]
-        counters = " ".join(f"{k}={v}" for k, v in board.items())  # type: ignore[union-attr]
+        counters = " ".join(f"{k}={v}" for k, v in board.items())
         mode = summary["mode"] if oscillators is not None else f"hormone/{summary['protocol']}"
         print(
             f"{robot.name}: {mode} for {args.time:g} s on {args.port}, "

@@ -10,7 +10,9 @@ from dataclasses import replace
 from pathlib import Path
 
 
-def register_robustness(sim_sub: argparse._SubParsersAction, add_episode_options: Callable) -> None:
+def register_robustness(
+    sim_sub: argparse._SubParsersAction[argparse.ArgumentParser], add_episode_options: Callable
+) -> None:
     """Add ``sim robustness`` (episode options as ``sim run``)."""
     parser = sim_sub.add_parser(
         "robustness", help="a gait's speed over sampled perturbed worlds and per-factor sweeps"
@@ -86,7 +88,7 @@ def _sim_robustness(args: argparse.Namespace) -> int:
         f"p10 {report['p10_cm_s']:.2f}, worst {report['worst_cm_s']:.2f}"
         + (f", {report['failed']} failed" if report["failed"] else "")
     )
-    for name, points in report["sensitivity"].items():  # type: ignore[union-attr]
+    for name, points in report["sensitivity"].items():
         row = ", ".join(f"{value}: {speed:.2f}" for value, speed in points.items())
         print(f"  {name}: {row}")
     if args.plot is not None:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
@@ -99,7 +99,7 @@ class SimSettings:
         return (float(dx), float(dy), float(yaw))
 
     @classmethod
-    def accurate(cls, **changes: float) -> SimSettings:
+    def accurate(cls, **changes: Any) -> SimSettings:
         """High-accuracy reference: 1 kHz, 100 iterations, PyBullet's contact threshold.
 
         MuJoCo: 1 kHz, 100 iterations to a 1e-10 tolerance (the same model otherwise).

@@ -11,6 +11,7 @@ import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -48,9 +49,13 @@ def module_count(task: EvaluationTask) -> int:
     return len(load_robot(task.robot).modules)
 
 
-def spec(generations: int = 3, **changes: object) -> dict:
+def spec(generations: int = 3, **changes: Any) -> dict[str, Any]:
     """A stored run request."""
-    base = {"robot": "MultiDof-7-tripod", "population": 6, "generations": generations}
+    base: dict[str, Any] = {
+        "robot": "MultiDof-7-tripod",
+        "population": 6,
+        "generations": generations,
+    }
     return RunSpec(**{**base, "time_s": 1.0, "seed": 4, **changes}).to_dict()
 
 
@@ -221,7 +226,7 @@ class FlakyStore(MemoryRunStore):
             self.outage -= 1
             raise StoreUnavailable("the database is unavailable: connection refused")
 
-    def commit_generation(self, run_id, owner, *, row, state, best) -> bool:  # type: ignore[override]
+    def commit_generation(self, run_id, owner, *, row, state, best) -> bool:
         self._down()
         committed = super().commit_generation(run_id, owner, row=row, state=state, best=best)
         if row.generation == 2 and not self.lost_commit:
@@ -229,11 +234,11 @@ class FlakyStore(MemoryRunStore):
             raise StoreUnavailable("the database is unavailable: server closed the connection")
         return committed
 
-    def get_run(self, run_id):  # type: ignore[override]
+    def get_run(self, run_id):
         self._down()
         return super().get_run(run_id)
 
-    def cancel_requested(self, run_ids):  # type: ignore[override]
+    def cancel_requested(self, run_ids):
         self._down()
         return super().cancel_requested(run_ids)
 
