@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import trimesh
+
 from hormodular.cad.module import REPYModule
 from hormodular.cad.render import render_meshes
 
@@ -71,7 +73,7 @@ def render_module(
     return files
 
 
-def exploded_meshes(module: REPYModule) -> list[tuple[object, str]]:
+def exploded_meshes(module: REPYModule) -> list[tuple[trimesh.Trimesh, str]]:
     """Meshes of an exploded view drawn from the assembly sequence, every fastener in it.
 
     Each part of :func:`hormodular.cad.assembly.assembly_sequence` is drawn back along
@@ -88,7 +90,7 @@ def exploded_meshes(module: REPYModule) -> list[tuple[object, str]]:
 
     fasteners = {f.name: f for f in module.fasteners()}
     horn = module.servo.horns[0].name
-    meshes: list[tuple[object, str]] = [(module.lower_mesh(), LOWER_COLOUR)]
+    meshes: list[tuple[trimesh.Trimesh, str]] = [(module.lower_mesh(), LOWER_COLOUR)]
     offsets: dict[str, np.ndarray] = {"lower": np.zeros(3)}
     for step in assembly_sequence(module, horn):
         for move in step.moves:
@@ -132,7 +134,7 @@ def exploded_meshes(module: REPYModule) -> list[tuple[object, str]]:
     return meshes
 
 
-def _part_mesh(module: REPYModule, part: str, horn: str) -> tuple[object, str]:
+def _part_mesh(module: REPYModule, part: str, horn: str) -> tuple[trimesh.Trimesh, str]:
     """The mesh and colour of a non-fastener part of the assembly sequence."""
     if part == "servo":
         return module.servo_placeholder(), SERVO_COLOUR

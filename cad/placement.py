@@ -35,6 +35,7 @@ that meets the thread rule first) and the first that passes every check is taken
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 from manifold3d import Manifold, OpType
@@ -66,6 +67,13 @@ OWN_HOLE_FACETS_MM = 0.03
 REPORT_GAP_MM = 5.0
 #: Overlap (mm³) below which two solids count as only touching.
 TOUCH_MM3 = 1e-3
+
+
+def _point(values: np.ndarray | tuple[float, ...]) -> tuple[float, float, float]:
+    """Three floats (a point or direction of the module frame)."""
+    x, y, z = (float(v) for v in values)
+    return (x, y, z)
+
 
 #: Receiving connector faces: machine screw + nut first, then self-tapping screws.
 CONNECTOR_CANDIDATES = (("iso7380", "M3"), ("iso7049", "ST2.9"), ("iso7049", "ST2.2"))
@@ -435,7 +443,7 @@ def _from_this_side(
                     name=f"{fastener.name}-nut-at-back",
                     screw=block,
                     link="lower",
-                    origin_mm=tuple(float(v) for v in seat),
+                    origin_mm=_point(seat),
                     axis=(0.0, -1.0, 0.0),
                     length_mm=partner_wall,
                     nut=None,
@@ -475,9 +483,9 @@ def _nut_in_partner(
         screw=screw,
         length_mm=length,
         link=link,
-        origin_mm=tuple(float(v) for v in centre - normal * wall),
-        axis=tuple(float(v) for v in normal),
-        nut=PlacedNut(nut, tuple(float(v) for v in centre + normal * partner_wall)),
+        origin_mm=_point(centre - normal * wall),
+        axis=_point(normal),
+        nut=PlacedNut(nut, _point(centre + normal * partner_wall)),
         connector=connector,
         role="connector",
         engaged_mm=nut.height_mm,
@@ -525,11 +533,11 @@ def _receiving_candidates(
     """Candidate fasteners for one receiving hole, in order of preference."""
     grip = partner_wall + wall
     name = f"connector-{connector}-hole-{index}"
-    common = {
+    common: dict[str, Any] = {
         "name": name,
         "link": link,
-        "origin_mm": tuple(float(v) for v in seat),
-        "axis": tuple(float(v) for v in axis),
+        "origin_mm": _point(seat),
+        "axis": _point(axis),
         "connector": connector,
         "role": "connector",
     }
@@ -545,7 +553,7 @@ def _receiving_candidates(
             yield Fastener(
                 screw=screw,
                 length_mm=length,
-                nut=PlacedNut(nut, tuple(float(v) for v in inner)),
+                nut=PlacedNut(nut, _point(inner)),
                 engaged_mm=nut.height_mm,
                 rule="nut: tip at least flush with the nut",
                 **common,
@@ -565,7 +573,7 @@ def _receiving_candidates(
                     engaged_mm=round(engaged, 4),
                     rule=f"self-tapping: full thread in the wall ≥ {SELF_TAP_ENGAGEMENT_D:g} d",
                     washer=washer,
-                    **{**common, "origin_mm": tuple(float(v) for v in seat - axis * spacer)},
+                    **{**common, "origin_mm": _point(seat - axis * spacer)},
                 )
 
 

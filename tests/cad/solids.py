@@ -71,8 +71,9 @@ def nut_solid(entry: dict, *, turn: float = 0.0, bore_mm: float | None = None) -
     return solid
 
 
-def mesh_solid(mesh: trimesh.Trimesh) -> Manifold:
+def mesh_solid(mesh: trimesh.Trimesh | trimesh.parent.Geometry) -> Manifold:
     """A trimesh (e.g. an STL read back) as a manifold3d solid."""
+    assert isinstance(mesh, trimesh.Trimesh)
     return Manifold(
         Mesh(
             vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
