@@ -5,13 +5,23 @@ generation at a time — an :class:`Optimizer` (``DifferentialEvolution`` = thes
 ``CMAES``) asks for genes in ``[-1, 1]``, :class:`GaitGenome` decodes them into gait tables keyed by
 final module ID, an :class:`Executor` evaluates them in the simulator (:func:`evaluate_individual`,
 cm/s), and the optimiser is told the speeds. :func:`run_evolution` / :func:`resume_evolution` add
-the run folder on disk.
+the run folder on disk. Executors: :class:`LocalExecutor` (one run), :class:`ResilientProcessPool`
+(shared, survives dying workers), and on Ray ``rayexec.RayExecutor`` and
+``raydriver.SupervisedRayExecutor`` (survives losing the head). The HTTP service around the
+engine is :mod:`hormodular.evolve.service`.
 """
 
 from hormodular.evolve.cmaes import CMAES
 from hormodular.evolve.de import DifferentialEvolution, reflect_into_bounds
 from hormodular.evolve.errors import EvolveError
-from hormodular.evolve.executor import Executor, LocalExecutor, default_workers
+from hormodular.evolve.executor import (
+    Executor,
+    LocalExecutor,
+    ResilientProcessPool,
+    RunInterrupted,
+    WorkerCrashError,
+    default_workers,
+)
 from hormodular.evolve.fitness import ENGINES, EvaluationTask, evaluate_individual, evaluate_task
 from hormodular.evolve.genome import (
     DEFAULT_BOUNDS,
@@ -54,7 +64,10 @@ __all__ = [
     "GenerationRecord",
     "LocalExecutor",
     "Optimizer",
+    "ResilientProcessPool",
+    "RunInterrupted",
     "RunSpec",
+    "WorkerCrashError",
     "default_workers",
     "evaluate_individual",
     "evaluate_task",
