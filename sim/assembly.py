@@ -11,11 +11,15 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hormodular.sim.errors import SimError
 from hormodular.sim.geometry import HALVES, ModuleGeometry
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
 
 #: A rigid body of the assembly: (module index, "lower" | "upper").
 BodyKey = tuple[int, str]
@@ -92,12 +96,12 @@ class Assembly:
         for module in self.modules:
             for half in HALVES:
                 for mesh in self.geometry.half(half).collision:
-                    vertices = np.asarray(mesh.vertices, float)  # type: ignore[attr-defined]
+                    vertices = np.asarray(mesh.vertices, float)
                     points.append(vertices @ module.rotation.T + module.position_m)
         return np.concatenate(points)
 
 
-def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
+def assemble(robot: Robot, geometry: ModuleGeometry) -> Assembly:
     """Place ``robot`` (a ``hormodular.robots.Robot``) built from ``geometry`` modules.
 
     The tree is rooted at the lower half of the most central module; the world frame
@@ -107,8 +111,8 @@ def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
         SimError: two linked connectors whose faces do not meet (their world normals are
             not opposite), a connector the module does not have, or a closed loop.
     """
-    name = str(robot.name)  # type: ignore[attr-defined]
-    specs = list(robot.modules)  # type: ignore[attr-defined]
+    name = str(robot.name)
+    specs = list(robot.modules)
     if not specs:
         raise SimError("robot has no modules", source=name)
     rotations = {int(s.index): np.asarray(s.rotation, float) for s in specs}
@@ -136,9 +140,7 @@ def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
             joints.append(TreeJoint(body, other, "revolute", f"joint{module}", sign * axis, module))
             reached.add(other)
             queue.append(other)
-        for connector, (remote, remote_connector) in sorted(
-            robot.neighbours(module).items()  # type: ignore[attr-defined]
-        ):
+        for connector, (remote, remote_connector) in sorted(robot.neighbours(module).items()):
             local = _connector(geometry, name, module, connector)
             if local.half != half:
                 continue
@@ -173,7 +175,7 @@ def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
     return Assembly(name, geometry, placed, tuple(joints), root)
 
 
-def _central_module(robot: object, indices: list[int]) -> int:
+def _central_module(robot: Robot, indices: list[int]) -> int:
     """The module with the fewest links to the farthest module (lowest index on ties).
 
     Rooting the tree there halves the depth of a snake: PyBullet's contact Jacobians
@@ -185,7 +187,7 @@ def _central_module(robot: object, indices: list[int]) -> int:
         queue = deque([start])
         while queue:
             module = queue.popleft()
-            for remote, _ in robot.neighbours(module).values():  # type: ignore[attr-defined]
+            for remote, _ in robot.neighbours(module).values():
                 if remote not in depth:
                     depth[remote] = depth[module] + 1
                     queue.append(remote)

@@ -55,7 +55,8 @@ def _check_yaml_events(
 
     def fail(problem: str, event: yaml.Event) -> HormodularError:
         mark = event.start_mark
-        return error(problem, source=source, field=f"line {mark.line + 1} column {mark.column + 1}")
+        where = None if mark is None else f"line {mark.line + 1} column {mark.column + 1}"
+        return error(problem, source=source, field=where)
 
     def count(n: int, event: yaml.Event) -> None:
         nonlocal total
@@ -89,7 +90,7 @@ def _check_yaml_events(
             aliases += 1
             if aliases > limits.max_aliases:
                 raise fail(f"more than {limits.max_aliases} YAML aliases", event)
-            count(sizes.get(event.anchor, 1), event)
+            count(sizes.get(event.anchor or "", 1), event)
         elif isinstance(event, yaml.ScalarEvent):
             key_position(event)
             if event.anchor:
