@@ -51,7 +51,7 @@ from hormodular.cad.slicer import (
     model_info,
     slice_model,
 )
-from hormodular.fileio import write_bytes_atomic, write_json_atomic
+from hormodular.fileio import replace_folder, write_bytes_atomic, write_json_atomic
 
 log = logging.getLogger("hormodular.cad")
 
@@ -247,7 +247,7 @@ def print_plan(
         )
         write_json_atomic(work / "print.json", document)
         work.chmod(0o755)  # mkdtemp made it private; the plan is an ordinary folder
-        _replace_folder(work, target)
+        replace_folder(work, target)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
@@ -348,14 +348,3 @@ def _document(
             "plates": len(plates),
         },
     }
-
-
-def _replace_folder(work: Path, target: Path) -> None:
-    """Move the finished ``work`` folder to ``target``, replacing an older plan there."""
-    old = None
-    if target.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
-        os.replace(target, old / "plan")
-    os.replace(work, target)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)

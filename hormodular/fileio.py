@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -62,3 +65,37 @@ def atomic_output_path(path: str | os.PathLike[str]) -> tuple[Path, Path]:
     os.close(fd)
     os.chmod(tmp, 0o666 & ~_UMASK)
     return Path(tmp), final
+
+
+def replace_folder(work: str | os.PathLike[str], target: str | os.PathLike[str]) -> Path:
+    """Move the finished folder ``work`` to ``target``, replacing what is there as a whole.
+
+    ``work`` must be on the same file system (beside ``target``); the old ``target``
+    is moved aside first and removed after the new one is in place.
+    """
+    work, target = Path(work), Path(target)
+    old = None
+    if target.exists():
+        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
+        os.replace(target, old / "previous")
+    os.replace(work, target)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+    return target
+
+
+@contextlib.contextmanager
+def staged_folder(target: str | os.PathLike[str]) -> Iterator[Path]:
+    """Build a folder in a hidden temporary folder beside ``target``; on success it
+    replaces ``target`` (:func:`replace_folder`), on any error it is removed, so a failed
+    run leaves neither a half-written folder nor a damaged old one."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    try:
+        yield work
+        work.chmod(0o777 & ~_UMASK)  # mkdtemp made it private; the result is an ordinary folder
+        replace_folder(work, target)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
