@@ -80,3 +80,27 @@ def facing_problems(robot: Robot) -> list[str]:
                 f"{np.round(remote).astype(int).tolist()}"
             )
     return problems
+
+
+def central_module(robot: Robot) -> int:
+    """The module with the fewest links to the farthest module (lowest index on ties).
+
+    The root of the simulators' kinematic tree and of the build guide's order. Rooting a
+    tree there halves the depth of a snake: PyBullet's contact Jacobians walk from the
+    touching body to the root, so a shallow tree steps faster.
+    """
+    indices = sorted(int(m.index) for m in robot.modules)
+    best, best_depth = indices[0], len(indices) + 1
+    for start in indices:
+        depth = {start: 0}
+        queue = deque([start])
+        while queue:
+            module = queue.popleft()
+            for remote, _ in robot.neighbours(module).values():
+                if remote not in depth:
+                    depth[remote] = depth[module] + 1
+                    queue.append(remote)
+        eccentricity = max(depth.values()) if len(depth) == len(indices) else len(indices)
+        if eccentricity < best_depth:
+            best, best_depth = start, eccentricity
+    return best

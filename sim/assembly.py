@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hormodular.robots.layout import central_module
 from hormodular.sim.errors import SimError
 from hormodular.sim.geometry import HALVES, ModuleGeometry
 
@@ -112,7 +113,7 @@ def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
     if not specs:
         raise SimError("robot has no modules", source=name)
     rotations = {int(s.index): np.asarray(s.rotation, float) for s in specs}
-    centre = _central_module(robot, sorted(rotations))
+    centre = central_module(robot)
     positions: dict[int, np.ndarray] = {centre: np.zeros(3)}
     joints: list[TreeJoint] = []
     root: BodyKey = (centre, "lower")
@@ -171,28 +172,6 @@ def assemble(robot: object, geometry: ModuleGeometry) -> Assembly:
         raise SimError(f"modules {missing} are not connected to module {centre}", source=name)
     placed = tuple(PlacedModule(i, rotations[i], positions[i]) for i in sorted(rotations))
     return Assembly(name, geometry, placed, tuple(joints), root)
-
-
-def _central_module(robot: object, indices: list[int]) -> int:
-    """The module with the fewest links to the farthest module (lowest index on ties).
-
-    Rooting the tree there halves the depth of a snake: PyBullet's contact Jacobians
-    walk from the touching body to the root, so a shallow tree steps faster.
-    """
-    best, best_depth = indices[0], len(indices) + 1
-    for start in indices:
-        depth = {start: 0}
-        queue = deque([start])
-        while queue:
-            module = queue.popleft()
-            for remote, _ in robot.neighbours(module).values():  # type: ignore[attr-defined]
-                if remote not in depth:
-                    depth[remote] = depth[module] + 1
-                    queue.append(remote)
-        eccentricity = max(depth.values()) if len(depth) == len(indices) else len(indices)
-        if eccentricity < best_depth:
-            best, best_depth = start, eccentricity
-    return best
 
 
 def _connector(geometry: ModuleGeometry, name: str, module: int, connector: int):
