@@ -26,6 +26,7 @@ def render_meshes(
     azimuth_deg: float = -58.0,
     size_px: int = 420,
     max_edge_mm: float = 4.0,
+    limits_mm: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Path:
     """Render coloured meshes to a PNG at ``path`` (written atomically).
 
@@ -36,6 +37,8 @@ def render_meshes(
         elevation_deg, azimuth_deg: camera direction (matplotlib convention).
         size_px: image width and height in pixels.
         max_edge_mm: triangles are split to this edge length before drawing.
+        limits_mm: ``(low, high)`` corners of the box to frame (default: the meshes'
+            bounds), so pictures of a growing assembly share one camera.
     """
     import matplotlib
 
@@ -67,6 +70,8 @@ def render_meshes(
         lows.append(mesh.bounds[0])
         highs.append(mesh.bounds[1])
     low, high = np.min(lows, axis=0), np.max(highs, axis=0)
+    if limits_mm is not None:
+        low, high = np.asarray(limits_mm[0], float), np.asarray(limits_mm[1], float)
     centre, span = (low + high) / 2, float(np.max(high - low)) / 2
     axes.set_xlim(centre[0] - span, centre[0] + span)
     axes.set_ylim(centre[1] - span, centre[1] + span)

@@ -24,6 +24,7 @@ BUILD_STAGES: tuple[str, ...] = (
     "hormodular.firmware.build",
     "hormodular.pcb.build",
     "hormodular.bom.build",
+    "hormodular.guide.build",
     "hormodular.evolve.build",
 )
 

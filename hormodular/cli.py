@@ -32,6 +32,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "hormodular.firmware.cli",
     "hormodular.pcb.cli",
     "hormodular.bom.cli",
+    "hormodular.guide.cli",
     "hormodular.buildcli",
 )
 
