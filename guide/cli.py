@@ -38,6 +38,7 @@ def run_guide(args: argparse.Namespace) -> int:
     """Write the guide and say where it is."""
     from hormodular.cad.cli import hardware_from_args
     from hormodular.guide.errors import GuideError
+    from hormodular.guide.page import plural
     from hormodular.guide.writer import write_guide
     from hormodular.progress import progress
 
@@ -72,7 +73,7 @@ def run_guide(args: argparse.Namespace) -> int:
     else:
         print(
             f"wrote {result.page} and {result.pdf} ({result.steps} steps, "
-            f"{result.connections} connections; print figures: "
+            f"{plural(result.connections, 'connection')}; print figures: "
             f"{'PrusaSlicer' if result.print_source == 'slicer' else 'CAD estimates'})"
         )
     return 0

@@ -41,6 +41,11 @@ def _e(text: object) -> str:
     return html.escape(str(text), quote=True)
 
 
+def plural(count: int, word: str) -> str:
+    """``"1 plate"``, ``"2 plates"``."""
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
 class _Writer:
     """Renders the content; ``files`` collects every local file a link names."""
 
@@ -108,7 +113,7 @@ class _Writer:
         ]
         total = f"<p><strong>Total: {pr.total_grams:.0f} g of PLA"
         if pr.plates:
-            total += f" on {len(pr.plates)} plate(s), {pr.total_hours:.1f} h of printing"
+            total += f" on {plural(len(pr.plates), 'plate')}, {pr.total_hours:.1f} h of printing"
         body.append(total + ".</strong></p>")
         if pr.plates:
             plate_rows = [
@@ -352,7 +357,8 @@ def render_page(content: GuideContent, pictures: Pictures, *, for_print: bool = 
     title = f"Build {content.robot}"
     intro = (f"<p>{_e(content.description)}</p>" if content.description else "") + (
         f"<p>{content.module_count} modules around {_e(content.servo)} servos, "
-        f"{len(content.joinings)} connections, {content.wiring.boards} control board(s). "
+        f"{plural(len(content.joinings), 'connection')}, "
+        f"{plural(content.wiring.boards, 'control board')}. "
         f"The build starts at module {content.root} ({_e(content.root_world)} in the "
         "finished robot) and adds one module per step. Everything here is generated from "
         "the robot file, the CAD, the print plan, the BOM and the board description "
