@@ -76,3 +76,19 @@ def test_a_failure_midway_leaves_the_old_guide_and_no_temporary_folder(
     assert sorted(p.name for p in tmp_path.iterdir()) == ["guide"]
     assert sorted(p.name for p in out.iterdir()) == ["index.html"]
     assert (out / "index.html").read_text() == "the old guide"
+
+
+def test_without_chromium_the_command_fails_at_once_and_the_stage_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from hormodular.build import available_stages, run_stage
+
+    stages = available_stages()
+    assert stages.index("print") < stages.index("bom") < stages.index("guide")
+    monkeypatch.setenv("PATH", str(tmp_path))  # no chromium on it
+    out = tmp_path / "guide"
+    status, err = _run(["guide", "MultiDof-7-tripod", "--out", str(out)], capsys)
+    assert status == 2 and "headless Chromium not found" in err and "chromium" in err
+    assert not out.exists()
+    assert run_stage("guide", tmp_path / "build") == []
+    assert not (tmp_path / "build").exists()
