@@ -1,67 +1,117 @@
-"""Putting one module together, and the screws of each connection, from the CAD's fasteners.
+"""Putting one module together, and the screws of each connection, from the CAD.
 
-The steps follow the CAD's assembly order (docs/cad.md, "Fasteners"): the servo into the
-lower half, its tab screws and nuts, the upper half over the servo, the horn from
-outside through the horn ear onto the shaft, the pivot screw through the upper pivot
-ear into the lower ear's bearing. Every screw named comes from the module's fastener
-list (:meth:`hormodular.cad.REPYModule.fasteners`, ``parts.json`` ``fasteners``).
+The module's steps are the CAD's assembly sequence (``parts.json`` ``assembly``,
+:mod:`hormodular.cad.assembly`, docs/cad.md#assembly): each step's straight moves, the
+screws and nuts named from the fastener list (``parts.json`` ``fasteners``). The guide
+adds what a person needs to know on the way: centre the servo before its horn goes on,
+check the joint at the end.
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
+from typing import Any
 
 from hormodular.cad.fasteners import Fastener
 from hormodular.guide.errors import GuideError
-from hormodular.guide.hardware import counted
+from hormodular.guide.hardware import counted, screw_label
 from hormodular.robots.model import CONNECTOR_NAMES
 
 #: The back face: every link of the CAD's fastener plan joins a face to a back face.
 BACK = 2
 
+#: Where a part comes from when it moves along a module-frame axis (+X right, +Y front, +Z up).
+_FROM = {
+    (0, 1): "from the left (pivot side)",
+    (0, -1): "from the right (horn side)",
+    (1, 1): "from the back",
+    (1, -1): "from the front",
+    (2, 1): "from below",
+    (2, -1): "from above",
+}
+
+#: What the guide adds to a step of the CAD's sequence, by the kind of part it moves.
+CENTRE_SERVO = (
+    "Centre the servo first, with the module straight: plug it into a flashed board and "
+    "power it (the firmware holds every servo at 90°, joint angle 0°, at power-on), or "
+    "turn the shaft by hand to the middle of its travel."
+)
+CHECK_JOINT = "Check that the joint turns freely from −90° to +90°."
+
 
 @dataclass(frozen=True)
 class AssemblyStep:
-    """One action of building a module: what to do and the fasteners it uses."""
+    """One step of building a module: what is done, how the parts move, their screws."""
 
     action: str
+    moves: tuple[str, ...] = ()
     fasteners: tuple[tuple[int, str], ...] = ()
+    note: str = ""
 
 
-def module_steps(fasteners: list[Fastener], servo_name: str, horn: str) -> list[AssemblyStep]:
-    """The assembly sequence of one module with the fasteners of each action."""
-    tabs = [f for f in fasteners if f.role == "servo tab"]
-    pivot = [f for f in fasteners if f.role == "pivot"]
-    return [
-        AssemblyStep(
-            f"Put the {servo_name} servo into the lower half, output shaft on the horn-ear "
-            "side (+X, the right connector), its cable out of the cavity."
-        ),
-        AssemblyStep(
-            "Screw the servo's tabs down: each screw's head on a tab, through the tab hole "
-            "and the mount ear's slot, the nut under the mount ear.",
-            tuple(counted(tabs)),
-        ),
-        AssemblyStep(
-            "Slide the upper half over the servo: spring its two ears about 4 mm apart so "
-            "the shaft passes (docs/cad.md, Limitations), until the shaft sits in the horn "
-            "ear's hole and the pivot ears line up."
-        ),
-        AssemblyStep(
-            f"Centre the servo, then press the {horn} horn from outside through the horn "
-            "ear onto the shaft with the module straight. Centre it by plugging it into a "
-            "flashed board and powering it (the firmware holds every servo at 90°, "
-            "joint angle 0°, at power-on), or by turning the shaft by hand to the middle "
-            "of its travel. Fix the horn with the servo's own horn screw."
-        ),
-        AssemblyStep(
-            "Put the pivot screw through the upper pivot ear into the lower pivot ear's "
-            "bearing: its shank is the pin the lower half turns on. Tighten it until the "
-            "head sits in its counterbore, no further.",
-            tuple(counted(pivot)),
-        ),
-        AssemblyStep("Check that the joint turns freely from −90° to +90°."),
-    ]
+def _from(direction: list[float]) -> str:
+    axis = max(range(3), key=lambda k: abs(direction[k]))
+    return _FROM[(axis, 1 if direction[axis] > 0 else -1)]
+
+
+def _part_words(part: str, servo_name: str) -> str:
+    """``servo`` / ``upper-<horn>`` / ``horn-<horn>`` in words."""
+    if part == "servo":
+        return f"{servo_name} servo"
+    kind, _, horn = part.partition("-")
+    if kind == "upper":
+        return f"upper half ({horn} horn)"
+    if kind == "horn":
+        return f"{horn} horn"
+    return part
+
+
+def module_steps(
+    sequence: dict[str, Any], fasteners: list[Fastener], servo_name: str
+) -> list[AssemblyStep]:
+    """The module's assembly steps from one ``parts.json`` ``assembly`` entry.
+
+    Raises:
+        GuideError: a move names a fastener the fastener list does not have.
+    """
+    by_name = {f.name: f for f in fasteners}
+    steps = []
+    for step in sequence["steps"]:
+        moves: Counter[str] = Counter()
+        used = []
+        kinds = set()
+        for move in step["moves"]:
+            kinds.add(move["part"].split("-", 1)[0])
+            where = _from(move["direction"])
+            if move["kind"] == "part":
+                moves[f"{_part_words(move['part'], servo_name)}, {where}"] += 1
+                continue
+            fastener = by_name.get(move["fastener"])
+            if fastener is None:
+                raise GuideError(
+                    f"the assembly names fastener {move['fastener']!r}, which the fastener "
+                    "list lacks",
+                    source="parts.json",
+                    field="assembly",
+                )
+            if move["kind"] == "nut":
+                assert fastener.nut is not None
+                moves[f"{fastener.nut.spec.size} nut, {where}"] += 1
+            else:
+                used.append(fastener)
+                moves[f"{screw_label(fastener)}, {where}"] += 1
+        note = CENTRE_SERVO if "horn" in kinds else ""
+        steps.append(
+            AssemblyStep(
+                step["title"],
+                tuple(f"{n} × {text}" for text, n in moves.items()),
+                tuple(counted(used)),
+                note,
+            )
+        )
+    steps.append(AssemblyStep(CHECK_JOINT))
+    return steps
 
 
 @dataclass(frozen=True)

@@ -219,6 +219,18 @@ def buy_lines(report: Any) -> tuple[tuple[BuyLine, ...], int]:
     return tuple(lines), len(board)
 
 
+def _sequence(parts_json: dict[str, Any], horn: str) -> dict[str, Any]:
+    """The CAD's assembly sequence for ``horn`` (``parts.json`` ``assembly``)."""
+    from hormodular.guide.errors import GuideError
+
+    for entry in parts_json.get("assembly", []):
+        if entry.get("horn") == horn:
+            return entry
+    raise GuideError(
+        f"no assembly sequence for horn {horn!r}", source="parts.json", field="assembly"
+    )
+
+
 def gather(
     robot: Any,
     robot_arg: str,
@@ -256,7 +268,7 @@ def gather(
         root=root,
         root_world=world_words(robot.modules[root].rotation),
         joinings=tuple(joinings),
-        module_steps=tuple(module_steps(fasteners, module.servo.name, horn)),
+        module_steps=tuple(module_steps(_sequence(parts_json, horn), fasteners, module.servo.name)),
         tools=tuple(tools_for(used)),
         wiring=robot_wiring(robot.joint_count),
         printing=print_summary(robot_part_counts(robot, module.servo), parts_json, plan),

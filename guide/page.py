@@ -161,8 +161,13 @@ class _Writer:
     def module_section(self) -> Section:
         items = []
         for step in self.c.module_steps:
-            screws = "".join(f"<li>{n} × {_e(label)}</li>" for n, label in step.fasteners)
-            items.append(f"<li>{_e(step.action)}" + (f"<ul>{screws}</ul>" if screws else ""))
+            moves = "".join(f"<li>{_e(move)}</li>" for move in step.moves)
+            note = f"<p class=note>{_e(step.note)}</p>" if step.note else ""
+            items.append(
+                f"<li>{note}<strong>{_e(step.action)}</strong>"
+                + (f"<ul>{moves}</ul>" if moves else "")
+                + "</li>"
+            )
         body = [
             self.figure(
                 self.p.exploded,
@@ -174,6 +179,13 @@ class _Writer:
             f"<p>Build all {self.c.module_count} modules the same way (modules are identical "
             "until they are joined):</p>",
             "<ol>" + "".join(items) + "</ol>",
+            "<p>Screws of one module, as listed in the steps:</p><ul>"
+            + "".join(
+                f"<li>{n} × {_e(label)}</li>"
+                for step in self.c.module_steps
+                for n, label in step.fasteners
+            )
+            + "</ul>",
         ]
         return Section(
             "module", "module", f"Assemble the {self.c.module_count} modules", "".join(body)
