@@ -29,7 +29,7 @@ CENT = Decimal("0.01")
 #: World directions of a module's top, in words (the robot stands on the XY plane).
 _WORLD_UP = {
     (2, 1): "top up",
-    (2, -1): "top down (upside down)",
+    (2, -1): "upside down",
     (0, 1): "top toward +X",
     (0, -1): "top toward −X",
     (1, 1): "top toward +Y",
