@@ -25,7 +25,7 @@ from decimal import Decimal
 from hormodular.bom.catalog import Catalog, CatalogItem, Kit
 from hormodular.bom.errors import BomError
 from hormodular.bom.money import format_money
-from hormodular.bom.tree import Assembly, Part
+from hormodular.bom.tree import BomAssembly, BomPart
 
 PRICINGS = ("catalog", "thesis")
 #: The servo appendix A priced; thesis pricing knows no other.
@@ -124,7 +124,7 @@ class CadFacts:
 class BoardParts:
     """The parts of one control board and where the list came from."""
 
-    parts: tuple[Part, ...]
+    parts: tuple[BomPart, ...]
     source: str
 
 
@@ -135,7 +135,7 @@ def boards_for(joint_count: int) -> int:
     return math.ceil(joint_count / JOINTS_PER_BOARD)
 
 
-def kit_parts(kit: Kit, catalog: Catalog, *, pricing: str) -> tuple[Part, ...]:
+def kit_parts(kit: Kit, catalog: Catalog, *, pricing: str) -> tuple[BomPart, ...]:
     """The parts of ``kit`` priced for ``pricing``."""
     return tuple(
         item_part(catalog.item(p.item), p.quantity, catalog=catalog, pricing=pricing)
@@ -143,7 +143,7 @@ def kit_parts(kit: Kit, catalog: Catalog, *, pricing: str) -> tuple[Part, ...]:
     )
 
 
-def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing: str) -> Part:
+def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing: str) -> BomPart:
     """A leaf for ``quantity`` of ``item``: thesis price fixed, or catalog breaks later."""
     if pricing == "thesis":
         if item.thesis_price is None:
@@ -152,14 +152,14 @@ def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing
                 source=catalog.source,
                 field=item.id,
             )
-        return Part(
+        return BomPart(
             item_id=item.id,
             name=item.name,
             quantity=quantity,
             basis=f"thesis appendix A {item.thesis_code}",
             unit_price=item.thesis_price,
         )
-    return Part(
+    return BomPart(
         item_id=item.id,
         name=item.name,
         quantity=quantity,
@@ -168,12 +168,12 @@ def item_part(item: CatalogItem, quantity: Decimal, *, catalog: Catalog, pricing
     )
 
 
-def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts) -> Part:
+def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts) -> BomPart:
     """A printed half priced from its mass (CAD or slicer) at the catalog's filament price."""
     filament = catalog.filament
     mass = cad.priced_mass_g(half, filament.density_g_cm3)
     shown = mass.quantize(Decimal("0.1"))
-    return Part(
+    return BomPart(
         item_id=f"printed:{half.name}",
         name=f"{label} ({half.name}, {shown} g {filament.material})",
         quantity=Decimal(1),
@@ -188,7 +188,7 @@ def printed_part(half: PrintedPart, label: str, catalog: Catalog, cad: CadFacts)
 
 def module_assembly(
     *, servo: str, pricing: str, catalog: Catalog, cad: CadFacts | None, count: int
-) -> Assembly:
+) -> BomAssembly:
     """``count`` modules: printed halves, servo and fasteners."""
     servo_item = catalog.servo_item(servo)
     if pricing == "thesis":
@@ -228,19 +228,21 @@ def module_assembly(
                 f"{cad.screw_count} M3 screws (CAD screw_count)"
             )
     servo_part = item_part(servo_item, Decimal(1), catalog=catalog, pricing=pricing)
-    return Assembly(
+    return BomAssembly(
         name=MODULE,
         quantity=count,
         children=(
-            Assembly("printed halves", 1, halves),
-            Assembly("servo", 1, (servo_part,)),
-            Assembly("fasteners", 1, fasteners),
+            BomAssembly("printed halves", 1, halves),
+            BomAssembly("servo", 1, (servo_part,)),
+            BomAssembly("fasteners", 1, fasteners),
         ),
         note=note,
     )
 
 
-def kit_parts_by_id(item_ids: tuple[str, ...], catalog: Catalog, pricing: str) -> tuple[Part, ...]:
+def kit_parts_by_id(
+    item_ids: tuple[str, ...], catalog: Catalog, pricing: str
+) -> tuple[BomPart, ...]:
     """One of each catalog item in ``item_ids``."""
     return tuple(
         item_part(catalog.item(i), Decimal(1), catalog=catalog, pricing=pricing) for i in item_ids
@@ -249,7 +251,7 @@ def kit_parts_by_id(item_ids: tuple[str, ...], catalog: Catalog, pricing: str) -
 
 def fastener_parts(
     fasteners: list[CadFastener], catalog: Catalog, *, where: str, times: int = 1
-) -> tuple[Part, ...]:
+) -> tuple[BomPart, ...]:
     """One line per catalog item of ``fasteners`` (screws, nuts, washers), counted.
 
     Each line's basis names the CAD positions its count comes from.
@@ -279,7 +281,7 @@ def fastener_parts(
     return tuple(parts)
 
 
-def link_fasteners(robot: RobotFacts, cad: CadFacts, catalog: Catalog) -> tuple[Part, ...]:
+def link_fasteners(robot: RobotFacts, cad: CadFacts, catalog: Catalog) -> tuple[BomPart, ...]:
     """The screws of every link, from the CAD's connector fasteners.
 
     A link joins some face to another module's back face; its four screws are the
@@ -299,7 +301,7 @@ def link_fasteners(robot: RobotFacts, cad: CadFacts, catalog: Catalog) -> tuple[
             )
         face = local if remote == 2 else remote
         by_face[face] = by_face.get(face, 0) + 1
-    parts: dict[str, Part] = {}
+    parts: dict[str, BomPart] = {}
     for face, count in sorted(by_face.items()):
         entries = [f for f in cad.fasteners if f.connector == face]
         if not entries:
@@ -319,22 +321,24 @@ def link_fasteners(robot: RobotFacts, cad: CadFacts, catalog: Catalog) -> tuple[
 
 def shared_assembly(
     robot: RobotFacts, *, pricing: str, catalog: Catalog, cad: CadFacts | None = None
-) -> Assembly:
+) -> BomAssembly:
     """One set of shared items per robot (plus link fasteners for catalog pricing)."""
     if pricing == "thesis":
         parts = kit_parts(catalog.kit("shared-thesis"), catalog, pricing=pricing)
-        return Assembly(SHARED, 1, parts, note="appendix A 1.3 as listed (40 screws and nuts)")
+        return BomAssembly(SHARED, 1, parts, note="appendix A 1.3 as listed (40 screws and nuts)")
     parts = kit_parts(catalog.kit("shared"), catalog, pricing=pricing)
-    children: tuple[Assembly | Part, ...] = parts
+    children: tuple[BomAssembly | BomPart, ...] = parts
     if cad is not None and cad.fasteners and robot.links:
         hardware = link_fasteners(robot, cad, catalog)
-        children = (*parts, Assembly("link fasteners", 1, hardware))
+        children = (*parts, BomAssembly("link fasteners", 1, hardware))
         note = f"{robot.link_count} links, screws from the CAD's connector fasteners"
-        return Assembly(SHARED, 1, children, note=note)
+        return BomAssembly(SHARED, 1, children, note=note)
     link_kit = kit_parts(catalog.kit("link-fasteners"), catalog, pricing=pricing)
     if robot.link_count:
-        children = (*parts, Assembly("link fasteners", robot.link_count, link_kit))
-    return Assembly(SHARED, 1, children, note=f"{robot.link_count} links x 4 M3x16 screws and nuts")
+        children = (*parts, BomAssembly("link fasteners", robot.link_count, link_kit))
+    return BomAssembly(
+        SHARED, 1, children, note=f"{robot.link_count} links x 4 M3x16 screws and nuts"
+    )
 
 
 def robot_tree(
@@ -346,7 +350,7 @@ def robot_tree(
     quantity: int,
     board: BoardParts,
     cad: CadFacts | None = None,
-) -> Assembly:
+) -> BomAssembly:
     """The BOM tree for ``quantity`` robots (the root's quantity).
 
     Raises:
@@ -366,6 +370,6 @@ def robot_tree(
     modules = module_assembly(
         servo=servo, pricing=pricing, catalog=catalog, cad=cad, count=robot.module_count
     )
-    boards = Assembly(BOARD, robot.board_count, board.parts, note=board.source)
+    boards = BomAssembly(BOARD, robot.board_count, board.parts, note=board.source)
     shared = shared_assembly(robot, pricing=pricing, catalog=catalog, cad=cad)
-    return Assembly(robot.name, quantity, (modules, boards, shared))
+    return BomAssembly(robot.name, quantity, (modules, boards, shared))

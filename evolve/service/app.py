@@ -15,7 +15,7 @@ import secrets
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Annotated, Any, Literal
 
 import platformdirs
@@ -26,17 +26,24 @@ from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
 from fastapi_offline import FastAPIOffline
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import ValidationError
 from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
-from hormodular.evolve.executor import Executor
-from hormodular.evolve.scheduler import (
-    ResilientProcessPool,
-    Scheduler,
-    materialise_robot,
+from hormodular.evolve.executor import Executor, ResilientProcessPool
+from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
+from hormodular.evolve.service.schemas import (
+    BestOut,
+    GenerationOut,
+    Health,
+    ReplayOut,
+    RunDetail,
+    RunRequest,
+    RunSummary,
+    RunTimings,
 )
-from hormodular.evolve.store import FINAL_STATUSES, RunRecord, RunStore, SqlRunStore
+from hormodular.evolve.service.sqlstore import SqlRunStore
+from hormodular.evolve.service.store import FINAL_STATUSES, RunRecord, RunStore
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
 
@@ -73,124 +80,6 @@ class ServiceSettings:
 
 class ServiceError(HormodularError):
     """The service was asked to start in an unsafe or impossible way."""
-
-
-# -- schemas -------------------------------------------------------------------------------
-class BoundsIn(BaseModel):
-    """Overrides of the gait-parameter limits (thesis Table 7.1 by default)."""
-
-    model_config = ConfigDict(extra="forbid")
-    amplitude_max_deg: float | None = Field(None, gt=0, le=90)
-    offset_max_deg: float | None = Field(None, ge=0, le=90)
-    phase_max_deg: float | None = Field(None, gt=0, le=360)
-    frequency_max_hz: float | None = Field(None, gt=0, le=10)
-    joint_limit_deg: float | None = Field(None, gt=0, le=90)
-
-
-class RunRequest(BaseModel):
-    """A new run. ``robot`` is a bundled robot name, unless a robot file is uploaded."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-    robot: str | None = Field(None, min_length=1, max_length=200, examples=["MultiDof-7-tripod"])
-    optimizer: Literal["de", "cmaes"] = "de"
-    population: int = Field(40, ge=4)
-    generations: int = Field(16, ge=1)
-    time_s: float = Field(30.0, gt=0)
-    seed: int = Field(1, ge=0, lt=2**32)
-    engine: Literal["bullet", "planar", "mujoco"] = "bullet"
-    bounds: BoundsIn | None = None
-
-
-class RunSummary(BaseModel):
-    """One run in the list; speeds in cm/s, times in Unix seconds."""
-
-    id: str
-    status: Literal["queued", "running", "done", "failed", "cancelled"]
-    robot: str
-    optimizer: str
-    population: int
-    generation: int
-    generations: int
-    evaluations: int
-    best_speed_cm_s: float | None
-    mean_speed_cm_s: float | None
-    created_at: float
-    error: str | None
-
-
-class RunTimings(BaseModel):
-    """When the run was created/started/finished (Unix s) and its evaluation wall time (s).
-
-    ``retried_evaluations``: evaluations re-run because their worker process or cluster node
-    was lost (they give the same result, only later).
-    """
-
-    created_at: float
-    started_at: float | None
-    finished_at: float | None
-    wall_s: float
-    wall_s_per_generation: float | None
-    retried_evaluations: int = 0
-
-
-class RunDetail(RunSummary):
-    """One run with its request and timings."""
-
-    spec: dict[str, Any]
-    timings: RunTimings
-    cancel_requested: bool
-
-
-class GenerationOut(BaseModel):
-    """One line of the history (``history.jsonl`` of ``hormodular evolve run``)."""
-
-    generation: int
-    evaluations: int
-    best_cm_s: float | None
-    mean_cm_s: float | None
-    worst_cm_s: float | None
-    wall_s: float
-    failed: int
-
-
-class BestOut(BaseModel):
-    """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``.
-
-    A row's module ID is an integer (as in the gait table), the parameters are numbers.
-    """
-
-    speed_cm_s: float
-    generation: int
-    frequency_hz: float
-    configuration_id: int | None
-    rows: list[tuple[int, float, float, float]]
-    gait_table: str
-    frequency_table: str
-    trajectory: list[list[float]] | None
-    has_replay: bool = Field(False, description="GET .../replay has its 3-D replay")
-
-
-class ReplayOut(BaseModel):
-    """The best gait's 3-D replay: the viewer's robot model and the recorded episode.
-
-    ``model`` is ``hormodular.sim.viewer.viewer_model`` (bodies, kinematic tree, base64 STL
-    meshes); ``recording`` the ``sim run --record`` document (docs/viewer.md).
-    """
-
-    model: dict[str, Any]
-    recording: dict[str, Any]
-
-
-class Health(BaseModel):
-    """Service status."""
-
-    status: Literal["ok"]
-    database: str
-    executor: str
-    workers: int
-    max_runs: int
-    active_runs: int
-    runs: dict[str, int]
 
 
 # -- application state ---------------------------------------------------------------------
@@ -239,7 +128,7 @@ def create_app(
             warm_up()  # workers boot while the server starts, not during the first run
         scheduler.start()
         app.state.service = ServiceContext(
-            settings, store, scheduler, executor, backend=getattr(store, "backend", "sql")
+            settings, store, scheduler, executor, backend=store.backend
         )
         try:
             yield
@@ -374,10 +263,17 @@ def detail(run: RunRecord) -> RunDetail:
 
 
 # -- creating runs -------------------------------------------------------------------------
-async def _read_request(request: Request, settings: ServiceSettings) -> tuple[RunRequest, bytes]:
-    """The run request from a JSON body or a multipart form (fields + ``robot_file``)."""
+async def _read_request(
+    request: Request, settings: ServiceSettings
+) -> tuple[RunRequest, bytes, str | None]:
+    """The run request from a JSON body or a multipart form (fields + ``robot_file``).
+
+    Returns:
+        ``(request, uploaded bytes, uploaded file name)``.
+    """
     content_type = request.headers.get("content-type", "")
     upload = b""
+    filename: str | None = None
     if content_type.startswith("multipart/form-data"):
         form = await request.form(
             max_files=1, max_fields=20, max_part_size=settings.max_upload_bytes + 1
@@ -388,6 +284,7 @@ async def _read_request(request: Request, settings: ServiceSettings) -> tuple[Ru
                 if isinstance(value, str):
                     raise invalid("robot_file", "must be a file upload")
                 upload = await value.read(settings.max_upload_bytes + 1)
+                filename = value.filename
             elif key == "bounds" and isinstance(value, str) and value:
                 try:
                     raw[key] = json.loads(value)
@@ -406,7 +303,7 @@ async def _read_request(request: Request, settings: ServiceSettings) -> tuple[Ru
     if len(upload) > settings.max_upload_bytes:
         raise HTTPException(413, f"robot file larger than {settings.max_upload_bytes} bytes")
     try:
-        return RunRequest.model_validate(payload), upload
+        return RunRequest.model_validate(payload), upload, filename
     except ValidationError as error:
         raise RequestValidationError(
             [{**e, "loc": ("body", *e["loc"])} for e in error.errors(include_url=False)]
@@ -432,23 +329,32 @@ def _check_budget(body: RunRequest, settings: ServiceSettings) -> None:
         )
 
 
-def _parse_upload(data: bytes) -> tuple[str, str]:
-    """Validate an uploaded robot file; return ``(robot name, normalised YAML)``."""
-    from hormodular.robots import parse_robot_xml, parse_robot_yaml, robot_to_yaml
+def _upload_source(filename: str | None) -> str:
+    """The name an upload's errors are reported under: its file name without folders."""
+    name = PurePosixPath((filename or "").replace("\\", "/")).name
+    printable = name.isprintable() and 0 < len(name) <= 100
+    return name if printable else "robot_file"
+
+
+def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
+    """Validate an uploaded robot file; return ``(robot name, normalised YAML)``.
+
+    The checks and messages are the CLI's for a file of the same name and bytes.
+    """
+    from hormodular.robots import robot_from_bytes, robot_to_yaml
 
     try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        raise invalid("robot_file", "not UTF-8 text") from None
-    parse = parse_robot_xml if text.lstrip().startswith("<") else parse_robot_yaml
-    try:
-        robot = parse(text, source="robot_file", default_name="uploaded-robot")
+        robot = robot_from_bytes(
+            data, source=_upload_source(filename), default_name="uploaded-robot"
+        )
     except HormodularError as error:
         raise invalid("robot_file", error.message) from None
     return robot.name, robot_to_yaml(robot)
 
 
-def _create(body: RunRequest, upload: bytes, service: ServiceContext) -> RunRecord:
+def _create(
+    body: RunRequest, upload: bytes, filename: str | None, service: ServiceContext
+) -> RunRecord:
     """Validate the request against the engine and store the run (runs in a thread)."""
     from hormodular.evolve.errors import EvolveError
     from hormodular.evolve.runner import RunSpec
@@ -456,7 +362,7 @@ def _create(body: RunRequest, upload: bytes, service: ServiceContext) -> RunReco
 
     robot_yaml: str | None = None
     if upload:
-        robot_name, robot_yaml = _parse_upload(upload)
+        robot_name, robot_yaml = _parse_upload(upload, filename)
         robot = str(materialise_robot(robot_yaml, service.settings.robots_dir))
     elif body.robot is None:
         raise invalid("robot", "give a bundled robot name or upload a robot_file")
@@ -541,9 +447,9 @@ def _api_router() -> APIRouter:
     )
     async def create_run(request: Request, service: Context) -> RunSummary:
         """Queue a run: JSON :class:`RunRequest`, or a form with an uploaded ``robot_file``."""
-        body, upload = await _read_request(request, service.settings)
+        body, upload, filename = await _read_request(request, service.settings)
         _check_budget(body, service.settings)
-        run = await run_in_threadpool(_create, body, upload, service)
+        run = await run_in_threadpool(_create, body, upload, filename, service)
         service.scheduler.wake()
         return summary(run)
 
