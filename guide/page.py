@@ -172,9 +172,9 @@ class _Writer:
             self.figure(
                 self.p.exploded,
                 f"exploded {self.c.servo} module with every fastener",
-                "Exploded module: lower half (grey) with the servo (blue) lifted out and its "
-                "tab screws and nuts, upper half (orange) with the horn and the pivot screw "
-                "drawn off; connector screws are counted per connection.",
+                "Exploded module, each part drawn back along its insertion path: lower "
+                "half (grey), servo (blue) with its tab screws and nuts, upper half (orange) "
+                "with the horn and the pivot screw, the connector screws out of their holes.",
             ),
             f"<p>Build all {self.c.module_count} modules the same way (modules are identical "
             "until they are joined):</p>",
