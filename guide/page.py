@@ -164,7 +164,7 @@ class _Writer:
             moves = "".join(f"<li>{_e(move)}</li>" for move in step.moves)
             note = f"<p class=note>{_e(step.note)}</p>" if step.note else ""
             items.append(
-                f"<li>{note}<strong>{_e(step.action)}</strong>"
+                f"<li><strong>{_e(step.action)}</strong>{note}"
                 + (f"<ul>{moves}</ul>" if moves else "")
                 + "</li>"
             )
