@@ -113,10 +113,8 @@ class GuideContent:
     wiring: Wiring
     printing: PrintSummary
     buy: tuple[BuyLine, ...]
-    board_lines: int
     total: str
     currency: str
-    bom_notes: tuple[str, ...]
     gait_description: str
     gait_file: str
     frequency_hz: float
@@ -185,11 +183,8 @@ def print_summary(
     )
 
 
-def buy_lines(report: Any) -> tuple[tuple[BuyLine, ...], int]:
-    """The BOM's lines for a shopping list; the control board's parts as one line.
-
-    Returns the lines and how many board part lines the board line stands for.
-    """
+def buy_lines(report: Any) -> tuple[BuyLine, ...]:
+    """The BOM's lines for a shopping list; the control board's parts as one line."""
     from hormodular.bom.money import format_money, format_quantity
     from hormodular.bom.render import item_label
 
@@ -216,7 +211,7 @@ def buy_lines(report: Any) -> tuple[tuple[BuyLine, ...], int]:
                 format_money(boards.total),
             )
         )
-    return tuple(lines), len(board)
+    return tuple(lines)
 
 
 def _sequence(parts_json: dict[str, Any], horn: str) -> dict[str, Any]:
@@ -256,7 +251,7 @@ def gather(
         world = world_words(robot.modules[step.child].rotation)
         joinings.append(Joining(step, screws, world))
     horn = module.servo.horns[0].name
-    buy, board_lines = buy_lines(report)
+    buy = buy_lines(report)
     return GuideContent(
         robot=robot.name,
         robot_arg=robot_arg,
@@ -273,10 +268,8 @@ def gather(
         wiring=robot_wiring(robot.joint_count),
         printing=print_summary(robot_part_counts(robot, module.servo), parts_json, plan),
         buy=buy,
-        board_lines=board_lines,
         total=format_money(report.total),
         currency=report.currency,
-        bom_notes=tuple(report.notes),
         gait_description=gait[0],
         gait_file=gait[1],
         frequency_hz=gait[2],

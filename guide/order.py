@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hormodular.robots.layout import central_module
-from hormodular.robots.model import CONNECTOR_NAMES, Robot
+from hormodular.robots.model import Robot
 
 #: Where a module's top (+Z) can point in another module's frame: axis, sign -> words.
 _UP_WORDS = {
@@ -51,14 +51,6 @@ class Connection:
     relative_orientation: int
     child_up_in_parent: tuple[int, int, int]
     depth: int
-
-    @property
-    def faces(self) -> str:
-        """``"front of module 0 to back of module 4"`` in words."""
-        return (
-            f"{CONNECTOR_NAMES[self.parent_connector]} of module {self.parent} to "
-            f"{CONNECTOR_NAMES[self.child_connector]} of module {self.child}"
-        )
 
     @property
     def orientation_words(self) -> str:

@@ -47,7 +47,7 @@ def plural(count: int, word: str) -> str:
 
 
 class _Writer:
-    """Renders the content; ``files`` collects every local file a link names."""
+    """Renders the content into sections; file links become plain names for print."""
 
     def __init__(self, content: GuideContent, pictures: Pictures, *, for_print: bool):
         self.c = content

@@ -26,7 +26,7 @@ def _content(name: str) -> tuple[GuideContent, Pictures]:
         pcb="skymega", horn="round", module_count=robot.module_count, root=root,
         root_world="top up", joinings=tuple(Joining(c, screws, "top up") for c in order),
         module_steps=(), tools=(), wiring=robot_wiring(robot.joint_count), printing=printing,
-        buy=(), board_lines=0, total="1.00", currency="EUR", bom_notes=(),
+        buy=(), total="1.00", currency="EUR",
         gait_description="a gait", gait_file="gait.txt", frequency_hz=1.0,
     )  # fmt: skip
     pictures = Pictures("img/x.png", "img/r.png", tuple(f"img/s{c.step}.png" for c in order))
