@@ -60,6 +60,17 @@ class RobotInterface(ABC):
         """Per module ``(roll, pitch, yaw)`` degrees, the "IMU"; None when not measured."""
         return None
 
+    def follow_targets(self, angles_deg: Sequence[Sequence[float]], t_step: float) -> None:
+        """For each row ``k`` in turn: set the joints to ``angles_deg[k]``, advance ``t_step``.
+
+        An open-loop gait given in advance. The same as calling :meth:`set_joint_angles`
+        and :meth:`advance` row by row, which is what this default does; a simulator may
+        do it with less work per row, never with another result.
+        """
+        for row in angles_deg:
+            self.set_joint_angles(row)
+            self.advance(t_step)
+
     def base_pose(self) -> tuple[list[float], list[float]] | None:
         """World pose of the base: ``([x, y, z] m, [qx, qy, qz, qw])``; None when not measured.
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 
 from hormodular.controller.errors import ControllerError
@@ -34,7 +35,7 @@ def oscillators_for(
         ControllerError: a table mapping without the discovered configuration or signature.
     """
     keyed_for = table_protocol(gait_table)
-    discovery = discover(robot, protocol=protocol if protocol is not None else keyed_for)
+    discovery = _discovery(robot, protocol if protocol is not None else keyed_for)
     if keyed_for == "general":
         rows = _role_rows(robot, discovery, gait_table)  # type: ignore[arg-type]
     else:
@@ -42,6 +43,27 @@ def oscillators_for(
     return [
         SinusoidalOscillator(p.amplitude_deg, p.offset_deg, p.phase_deg, frequency_hz) for p in rows
     ]
+
+
+_DISCOVERIES: OrderedDict[tuple[str, str], Discovery] = OrderedDict()
+_DISCOVERY_CACHE_SIZE = 8
+
+
+def _discovery(robot: Robot, protocol: str) -> Discovery:
+    """``discover(robot, protocol=protocol)``, remembered for the last few robots.
+
+    Discovery without physics is a pure function of the robot and the protocol, and an
+    evolution asks for it once per evaluation; the robot's ``repr`` is its value (a
+    ``Robot`` holds mappings, so it is not hashable).
+    """
+    key = (repr(robot), protocol)
+    found = _DISCOVERIES.pop(key, None)
+    if found is None:
+        found = discover(robot, protocol=protocol)
+        while len(_DISCOVERIES) >= _DISCOVERY_CACHE_SIZE:
+            _DISCOVERIES.popitem(last=False)
+    _DISCOVERIES[key] = found
+    return found
 
 
 def _id_rows(
@@ -101,7 +123,5 @@ def run_open_loop(
         )
     if t_step <= 0 or seconds < 0:
         raise ControllerError("t_step must be positive and seconds non-negative", field="t_step")
-    for k in range(round(seconds / t_step)):
-        t = k * t_step
-        interface.set_joint_angles([o.value(t) for o in oscillators])
-        interface.advance(t_step)
+    rows = [[o.value(k * t_step) for o in oscillators] for k in range(round(seconds / t_step))]
+    interface.follow_targets(rows, t_step)

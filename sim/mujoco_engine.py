@@ -111,6 +111,9 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._clip_rad = self.servo.no_load_speed_rad_s / self.servo.p_gain
         self._steps = 0
         self._renderer = None
+        #: Full physics state after the drop and settle (taken by the first reset).
+        self._settled: np.ndarray | None = None
+        self._state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self.reset()
 
     # -------------------------------------------------------- RobotInterface
@@ -124,14 +127,25 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
     def reset(self) -> None:
         """Initial state, robot dropped and settled with joints at 0; clock 0."""
         mj, model, data, s = self._mj, self.model, self.data, self.settings
+        self._apply_targets(np.zeros(self.joint_count))
+        if self._settled is not None:
+            # The drop and settle are a pure function of the model and settings: restore
+            # their end state (positions, velocities, controls, solver warm start, time)
+            # instead of simulating them again; the next step is the same to the bit.
+            mj.mj_resetData(model, data)
+            mj.mj_setState(model, data, self._settled, self._state_spec)
+            mj.mj_forward(model, data)
+            self._begin_episode()
+            return
         mj.mj_resetData(model, data)
         dx, dy, yaw = s.drop_jitter()
         root = self.assembly.body_origin(self.assembly.root)
         data.qpos[0:3] = root + np.array([dx, dy, s.drop_height_m - self._lowest])
         data.qpos[3:7] = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
-        self._apply_targets(np.zeros(self.joint_count))
         mj.mj_forward(model, data)
         self._step(round(s.settle_s / self._dt))
+        self._settled = np.empty(mj.mj_stateSize(model, self._state_spec))
+        mj.mj_getState(model, data, self._settled, self._state_spec)
         self._begin_episode()
 
     def _measured_rad(self) -> list[float]:
@@ -203,12 +217,13 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         error, clipped, left = self._error, self._clipped, count
         while left > 0:
             np.subtract(targets, angles, out=error)
-            np.minimum(error, clip, out=clipped)
-            np.maximum(clipped, -clip, out=clipped)
-            if np.array_equal(error, clipped):
+            # |error| <= clip everywhere (False with a NaN): the clamp is idle.
+            if np.absolute(error, out=clipped).max() <= clip:
                 ctrl[:] = targets
                 mj.mj_step(model, data, nstep=left)
                 break
+            np.minimum(error, clip, out=clipped)
+            np.maximum(clipped, -clip, out=clipped)
             np.add(angles, clipped, out=ctrl)
             mj.mj_step(model, data)
             left -= 1

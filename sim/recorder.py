@@ -63,6 +63,26 @@ class SteppedEpisode:
             ]
         self._apply_targets(targets)  # type: ignore[attr-defined]
 
+    def follow_targets(self, angles_deg: Sequence[Sequence[float]], t_step: float) -> None:
+        """Set ``angles_deg[k]`` (degrees, index = module) and advance ``t_step``, row by row.
+
+        The same targets as :meth:`set_joint_angles` row by row (clamped to ±90, then in
+        radians, the same arithmetic), converted all at once. A servo deadband reads the
+        measured angles at every row, and a subclass may set targets its own way: both
+        take the row-by-row path.
+        """
+        own = type(self).set_joint_angles is SteppedEpisode.set_joint_angles
+        ragged = any(len(row) != self.joint_count for row in angles_deg)
+        if self.servo.deadband_rad > 0 or not own or ragged or not len(angles_deg):
+            for row in angles_deg:  # a wrong row length is refused when its turn comes
+                self.set_joint_angles(row)
+                self.advance(t_step)
+            return
+        rows = np.asarray(angles_deg, float)
+        for row in np.radians(np.clip(rows, -90.0, 90.0)).tolist():
+            self._apply_targets(row)  # type: ignore[attr-defined]
+            self.advance(t_step)
+
     def joint_angles(self) -> list[float]:
         """Measured joint angles (degrees)."""
         return [math.degrees(a) for a in self._measured_rad()]  # type: ignore[attr-defined]

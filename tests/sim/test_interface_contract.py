@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
 import pytest
 
 from hormodular.errors import HormodularError
@@ -53,3 +56,28 @@ def test_the_trajectory_is_sampled_at_10_hz(sim):
     trajectory = sim.trajectory()
     assert trajectory.shape == (11, 4)
     assert trajectory[-1, 0] == pytest.approx(1.0)
+
+
+def test_a_gait_given_in_advance_is_the_same_as_row_by_row(sim):
+    """``follow_targets`` (the engines' fast path) against the interface's own default."""
+    from hormodular.controller import RobotInterface
+
+    rows = [[60.0 * math.sin(0.4 * k), 120.0 * math.cos(0.3 * k)] for k in range(40)]
+    sim.reset()
+    sim.follow_targets(rows, 0.02)
+    fast = (sim.trajectory(), sim.joint_angles())
+    sim.reset()
+    RobotInterface.follow_targets(sim, rows, 0.02)
+    assert np.array_equal(sim.trajectory(), fast[0]) and sim.joint_angles() == fast[1]
+    with pytest.raises(HormodularError, match="expected 2 joint angles"):
+        sim.follow_targets([[0.0, 0.0], [0.0]], 0.02)
+
+
+def test_a_reset_gives_the_state_of_a_fresh_robot(sim):
+    """Engines may keep the settled state; the next episode is the same to the bit."""
+    rows = [[50.0 * math.sin(0.5 * k), -40.0] for k in range(50)]
+    sim.follow_targets(rows, 0.02)  # the first episode: dropped and settled by the physics
+    first = sim.trajectory()
+    sim.reset()
+    sim.follow_targets(rows, 0.02)
+    assert np.array_equal(sim.trajectory(), first)
