@@ -27,7 +27,7 @@ import numpy as np
 
 from hormodular.controller import RobotInterface
 from hormodular.sim.assembly import Assembly
-from hormodular.sim.merging import merging_is_exact
+from hormodular.sim.merging import merging_is_exact, rigid_groups
 from hormodular.sim.perturb import World
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
@@ -283,6 +283,33 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         return [float(v) for v in frame[0]], [float(v) for v in frame[1]]
 
     # --------------------------------------------------------------- helpers
+    def half_rotations(self, half: str) -> list[np.ndarray]:
+        """(3, 3) world rotation of each module's ``half`` link frame, index = module.
+
+        URDF link frames are world-aligned in the zero pose (``sim/urdf.py``), so this is
+        the rotation since the robot file's pose.
+        """
+        p, cid, body = self._p, self.client, self.body
+        links = body_links(self)
+        result = []
+        for module in self.assembly.modules:
+            link = links[(module.index, half)]
+            if link == -1:
+                # PyBullet reports the base's inertial frame (turned to the principal axes
+                # of its inertia); undo that local frame to get the URDF link frame.
+                position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=cid)
+                local_position, local_orientation = p.getDynamicsInfo(
+                    body, -1, physicsClientId=cid
+                )[3:5]
+                inverse = p.invertTransform(local_position, local_orientation)
+                quaternion = p.multiplyTransforms(position, orientation, *inverse)[1]
+            else:
+                quaternion = p.getLinkState(
+                    body, link, computeForwardKinematics=True, physicsClientId=cid
+                )[5]
+            result.append(np.asarray(p.getMatrixFromQuaternion(quaternion), float).reshape(3, 3))
+        return result
+
     def centre_of_mass(self) -> np.ndarray:
         """(3,) float world centre of mass (m)."""
         p, cid = self._p, self._client
@@ -415,3 +442,24 @@ class SimulatedRobot(SteppedEpisode, RobotInterface):
         for _ in range(count):
             p.stepSimulation(physicsClientId=cid)
         self._steps += count
+
+
+def body_links(sim: SimulatedRobot) -> dict[tuple[int, str], int]:
+    """``(module, "lower" | "upper")`` -> PyBullet link index of ``sim``'s body (-1 = base).
+
+    URDF links are named ``m<i>_<half>`` after the first half they hold
+    (``sim/urdf.py``); PyBullet reports each joint's child link name, and the base is the
+    assembly's root body. In a merged model a half bolted into another's link maps to
+    that link (it moves with it).
+    """
+    p, cid, body = sim._p, sim.client, sim.body
+    named = {sim.assembly.root: -1}
+    for joint in range(p.getNumJoints(body, physicsClientId=cid)):
+        name = p.getJointInfo(body, joint, physicsClientId=cid)[12].decode()
+        module, _, half = name[1:].partition("_")
+        named[(int(module), half)] = joint
+    if not sim.merged:
+        return named
+    group = rigid_groups(sim.assembly)
+    head = {group[key]: link for key, link in named.items()}
+    return {key: head[group[key]] for key in sim.assembly.bodies()}

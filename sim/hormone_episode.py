@@ -91,7 +91,7 @@ def evaluate_hormone(
         role_tables: general protocol: more role tables (signature -> ``RoleGaitTable``,
             e.g. ``load_role_library(folder)`` of evolved tables), over the bundled ones.
         time_s, servo, settings, engine: as :func:`hormodular.sim.evaluate_gait`; the
-            simulated IMU needs ``engine="bullet"``.
+            simulated IMU needs ``engine="bullet"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
 
     Returns:
@@ -104,22 +104,22 @@ def evaluate_hormone(
             protocol, when re-keying ``gait_table``).
     """
     from hormodular.controller import ModularRobot
-    from hormodular.sim.imu import ImuSimulatedRobot
+    from hormodular.sim.imu import imu_robot
 
     tables, frequencies = hormone_tables(
         robot, gait_table, frequency_hz, protocol=protocol, role_tables=role_tables
     )
     _check_time(time_s)
-    if engine == "bullet":
-        sim: object = ImuSimulatedRobot(
+    if engine == "bullet" or imu_noise_deg is not None:
+        # PyBullet always has the IMU model; the controller reads it only with a noise.
+        sim: object = imu_robot(
             robot,
+            engine=engine,
             imu_noise_deg=imu_noise_deg or 0.0,
             imu_seed=imu_seed,
             servo=servo,
             settings=settings,
         )
-    elif imu_noise_deg is not None:
-        raise SimError("the simulated IMU needs the bullet engine", field="imu_noise_deg")
     else:
         sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
     outcome: dict[str, object] = {}

@@ -1,4 +1,4 @@
-"""A simulated IMU: each module's orientation measured from its PyBullet link pose.
+"""A simulated IMU: each module's orientation measured from its body pose (PyBullet or MuJoCo).
 
 The thesis' controller reads its orientation from an IMU; the robot file's angles only
 stand in for one. Here each module's reading comes from the world pose of one of its
@@ -25,6 +25,7 @@ from scipy.spatial.transform import Rotation
 
 from hormodular.sim.bullet import SimulatedRobot
 from hormodular.sim.errors import SimError
+from hormodular.sim.mujoco_engine import MujocoRobot
 
 #: Rigid body of a module the IMU sits on.
 IMU_HALVES = ("lower", "upper")
@@ -94,30 +95,11 @@ class SimulatedIMU:
         self.half = half
         self.rng = np.random.default_rng(seed)
 
-    def link_indices(self) -> list[int]:
-        """PyBullet link index of the IMU body of each module (-1 = the base)."""
-        links = body_links(self.sim)
-        return [links[(m.index, self.half)] for m in self.sim.assembly.modules]
-
     def rotations(self) -> list[np.ndarray]:
         """(3, 3) measured module-frame rotation (module frame -> world) of every module."""
-        p, cid, body = self.sim._p, self.sim.client, self.sim.body
         result = []
-        for module, link in zip(self.sim.assembly.modules, self.link_indices(), strict=True):
-            if link == -1:
-                # PyBullet reports the base's inertial frame (turned to the principal axes
-                # of its inertia); undo that local frame to get the URDF link frame.
-                position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=cid)
-                local_position, local_orientation = p.getDynamicsInfo(
-                    body, -1, physicsClientId=cid
-                )[3:5]
-                inverse = p.invertTransform(local_position, local_orientation)
-                quaternion = p.multiplyTransforms(position, orientation, *inverse)[1]
-            else:
-                quaternion = p.getLinkState(
-                    body, link, computeForwardKinematics=True, physicsClientId=cid
-                )[5]
-            link_rotation = np.asarray(p.getMatrixFromQuaternion(quaternion), float).reshape(3, 3)
+        bodies = self.sim.half_rotations(self.half)
+        for module, link_rotation in zip(self.sim.assembly.modules, bodies, strict=True):
             true = link_rotation @ module.rotation
             result.append(true @ rotation_noise(self.rng, self.noise_deg))
         return result
@@ -127,35 +109,12 @@ class SimulatedIMU:
         return [orientation_from_rotation(r) for r in self.rotations()]
 
 
-def body_links(sim: SimulatedRobot) -> dict[tuple[int, str], int]:
-    """``(module, "lower" | "upper")`` -> PyBullet link index of ``sim``'s body (-1 = base).
+class ImuReadings:
+    """Mixin for an engine with ``half_rotations``: ``module_orientations()`` from a
+    :class:`SimulatedIMU` (``imu_noise_deg``, ``imu_seed``, ``imu_half``).
 
-    URDF links are named ``m<i>_<half>`` after the first half they hold
-    (``sim/urdf.py``); PyBullet reports each joint's child link name, and the base is the
-    assembly's root body. In a merged model a half bolted into another's link maps to
-    that link (it moves with it).
-    """
-    from hormodular.sim.merging import rigid_groups
-
-    p, cid, body = sim._p, sim.client, sim.body
-    named = {sim.assembly.root: -1}
-    for joint in range(p.getNumJoints(body, physicsClientId=cid)):
-        name = p.getJointInfo(body, joint, physicsClientId=cid)[12].decode()
-        module, _, half = name[1:].partition("_")
-        named[(int(module), half)] = joint
-    if not sim.merged:
-        return named
-    group = rigid_groups(sim.assembly)
-    head = {group[key]: link for key, link in named.items()}
-    return {key: head[group[key]] for key in sim.assembly.bodies()}
-
-
-class ImuSimulatedRobot(SimulatedRobot):
-    """A :class:`SimulatedRobot` whose ``module_orientations()`` come from a simulated IMU.
-
-    Same arguments as :class:`SimulatedRobot`, plus ``imu_noise_deg``, ``imu_seed`` and
-    ``imu_half`` (see :class:`SimulatedIMU`). Readings are taken from the current physics
-    state each call (after :meth:`reset`: the settled rest pose).
+    Readings are taken from the current physics state each call (after ``reset``: the
+    settled rest pose).
     """
 
     def __init__(
@@ -167,12 +126,39 @@ class ImuSimulatedRobot(SimulatedRobot):
         imu_half: str = "lower",
         **options: object,
     ):
-        super().__init__(robot, **options)  # type: ignore[arg-type]
-        self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)
+        super().__init__(robot, **options)  # type: ignore[call-arg]
+        self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)  # type: ignore[arg-type]
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:
-        """Per module ``(roll, pitch, yaw)`` degrees measured from the link poses."""
+        """Per module ``(roll, pitch, yaw)`` degrees measured from the body poses."""
         return self.imu.read()
+
+
+class ImuSimulatedRobot(ImuReadings, SimulatedRobot):
+    """A PyBullet :class:`SimulatedRobot` whose orientations come from a simulated IMU.
+
+    Same arguments as :class:`SimulatedRobot`, plus those of :class:`ImuReadings`.
+    """
+
+
+class ImuMujocoRobot(ImuReadings, MujocoRobot):
+    """A :class:`~hormodular.sim.mujoco_engine.MujocoRobot` whose orientations come from
+    a simulated IMU (arguments of ``MujocoRobot`` plus those of :class:`ImuReadings`)."""
+
+
+def imu_robot(robot: object, *, engine: str = "bullet", **options: object) -> ImuReadings:
+    """A robot with a simulated IMU on ``engine`` (``"bullet"`` or ``"mujoco"``).
+
+    Raises:
+        SimError: another engine (the planar one has no 3-D orientation).
+    """
+    classes = {"bullet": ImuSimulatedRobot, "mujoco": ImuMujocoRobot}
+    if engine not in classes:
+        raise SimError(
+            f"the simulated IMU needs the bullet or mujoco engine, not {engine!r}",
+            field="engine",
+        )
+    return classes[engine](robot, **options)
 
 
 def max_angle_error_deg(

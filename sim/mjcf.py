@@ -124,6 +124,7 @@ def mjcf_text(
     *,
     exact_merge: bool = True,
     with_visuals: bool = False,
+    merged: bool = True,
 ) -> str:
     """The MJCF document of an assembly on a ground plane (meshes relative to the file).
 
@@ -134,6 +135,9 @@ def mjcf_text(
             to touch (``hormodular.sim.merging``); False adds them as explicit pairs.
         with_visuals: add the print meshes, a light and a chequered floor (for
             rendering; the collision pieces are then hidden).
+        merged: one body per bolted group (default); False: one body per half, the
+            bolted ones without a joint (MuJoCo welds them to their parent and filters
+            their contacts as one body's), so one half's mass can be changed alone.
     """
     physics = physics or MjcfPhysics()
     geometry = assembly.geometry
@@ -186,7 +190,7 @@ def mjcf_text(
         ground.set("material", "floor")
         ET.SubElement(world, "light", pos="0.4 -0.6 2", dir="-0.2 0.3 -1", directional="true")
     armature = geometry.stall_torque_nm * MOTOR_TIME_CONSTANT_S / geometry.no_load_speed_rad_s
-    groups = link_groups(assembly, merged=True)
+    groups = link_groups(assembly, merged=merged)
     head = {body: members[0] for members in groups.values() for body in members}
     members_of = {members[0]: members for members in groups.values()}
     elements: dict[BodyKey, ET.Element] = {}
@@ -196,12 +200,14 @@ def mjcf_text(
     )
     elements[root_body].insert(0, ET.Element("freejoint", name=ROOT_JOINT))
     for joint in assembly.joints:
-        if joint.kind != "revolute":
-            continue
+        if joint.kind != "revolute" and joint.child not in members_of:
+            continue  # bolted into its parent's body
         parent = head[joint.parent]
         offset = assembly.body_origin(joint.child) - assembly.body_origin(parent)
         body = _add_body(elements[parent], assembly, members_of[joint.child], offset, with_visuals)
         elements[joint.child] = body
+        if joint.kind != "revolute":
+            continue  # a body without a joint: welded to its parent
         ET.SubElement(
             body,
             "joint",

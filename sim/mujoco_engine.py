@@ -29,6 +29,7 @@ from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
+from hormodular.sim.urdf import link_groups, link_name
 
 
 def import_mujoco():
@@ -71,14 +72,17 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         mujoco = import_mujoco()
         self._mj = mujoco
         geometry = self._set_up(robot, servo, settings, pcb)
-        # One body per bolted group always; the pairs that skips get explicit contacts
-        # unless the sweep proves they never touch (hormodular.sim.merging).
+        # One body per bolted group (or, with merge_fixed_links off, one per half welded
+        # to its neighbour: the same contacts); the pairs the parent filter skips get
+        # explicit contacts unless the sweep proves they never touch
+        # (hormodular.sim.merging).
         self.merged = merging_is_exact(self.assembly, cached_urdf(self.assembly))
         self.mjcf = mjcf_text(
             self.assembly,
             MjcfPhysics.from_settings(self.settings),
             exact_merge=self.merged,
             with_visuals=with_visuals,
+            merged=self.settings.merge_fixed_links,
         )
         self.model = mujoco.MjModel.from_xml_string(
             self.mjcf, mesh_assets(geometry, with_visuals=with_visuals)
@@ -101,6 +105,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._hinges = self.data.qpos[7:]
         self._error = np.zeros(self.joint_count)
         self._clipped = np.zeros(self.joint_count)
+        self.half_bodies = self._half_bodies()
         self._root_body = int(
             model.jnt_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, ROOT_JOINT)]
         )
@@ -168,6 +173,35 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._mj.mj_kinematics(self.model, self.data)
         self._mj.mj_comPos(self.model, self.data)
         return self.data.subtree_com[self._root_body].copy()
+
+    def _half_bodies(self) -> dict[tuple[int, str], int]:
+        """``(module, half)`` -> MuJoCo body id of the body that half belongs to."""
+        mj, model = self._mj, self.model
+        heads = {
+            body: members[0]
+            for members in link_groups(self.assembly, True).values()
+            for body in members
+        }
+        found = {}
+        for key in self.assembly.bodies():
+            body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, link_name(key))
+            if body < 0:  # merged into the body of its group's head
+                body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, link_name(heads[key]))
+            found[key] = int(body)
+        return found
+
+    def half_rotations(self, half: str) -> list[np.ndarray]:
+        """(3, 3) world rotation of each module's ``half`` body frame, index = module.
+
+        Body frames are world-aligned in the zero pose (:mod:`hormodular.sim.mjcf`), as
+        the URDF's links, so this is the rotation since the robot file's pose.
+        """
+        self._mj.mj_kinematics(self.model, self.data)
+        xmat = self.data.xmat
+        return [
+            xmat[self.half_bodies[(m.index, half)]].reshape(3, 3).copy()
+            for m in self.assembly.modules
+        ]
 
     def joint_speeds(self) -> list[float]:
         """Joint speeds (rad/s), index = module."""

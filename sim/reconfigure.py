@@ -1,4 +1,4 @@
-"""Live reconfiguration in PyBullet: modules join and leave a walking robot.
+"""Live reconfiguration in PyBullet or MuJoCo: modules join and leave a walking robot.
 
 Physics: the *full* robot of a scenario (every module that ever takes part) is built
 once, as one URDF multibody. A module that is not part of the robot at the moment is a
@@ -10,6 +10,9 @@ this over re-creating ``p.createConstraint`` links between separate bodies becau
 multibody keeps PyBullet's exact fixed joints and needs no re-posing at attach time; the
 cost is that a detached limb vanishes instead of falling off. Measured in
 ``docs/reconfigure.md``: the ghost-limbed quad walks the tripod gait at the tripod's speed.
+MuJoCo (:class:`MujocoReconfigurableRobot`) does the same on a model with one body per
+half: the bolted halves are welded (no joint), so ghosting one module changes only its
+own two bodies.
 
 Which modules are the robot: the largest connected group of modules over the links
 mated now (ties: the group with the lowest module index); every other module is a ghost.
@@ -34,7 +37,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from hormodular.robots import Link, ModuleSpec, Robot
-from hormodular.sim.imu import ImuSimulatedRobot, body_links
+from hormodular.sim.bullet import body_links
+from hormodular.sim.errors import SimError
+from hormodular.sim.imu import ImuMujocoRobot, ImuSimulatedRobot
 from hormodular.sim.recorder import xy_distance
 from hormodular.sim.scenario import Scenario, link_text
 from hormodular.sim.settings import SimSettings
@@ -150,6 +155,96 @@ class ReconfigurableRobot(ImuSimulatedRobot):
         )
 
 
+class MujocoReconfigurableRobot(ImuMujocoRobot):
+    """The MuJoCo counterpart of :class:`ReconfigurableRobot`: the full robot, one MuJoCo
+    body per half (bolted halves welded), a ghost's two bodies at
+    :data:`GHOST_MASS_FACTOR` of their mass and inertia and without contacts.
+
+    Args:
+        robot: the full robot.
+        ghosts: modules that are ghosts from the start (applied before the drop and
+            settle of every :meth:`reset`).
+        **options: as :class:`~hormodular.sim.imu.ImuMujocoRobot`.
+    """
+
+    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: object):
+        self._initial_ghosts = frozenset(int(g) for g in ghosts)
+        self._ghosts: frozenset[int] = frozenset()
+        self._original: tuple[np.ndarray, ...] | None = None
+        settings = options.pop("settings", None) or SimSettings()
+        options["settings"] = replace(settings, merge_fixed_links=False)  # type: ignore[arg-type]
+        super().__init__(robot, **options)
+
+    @property
+    def ghosts(self) -> frozenset[int]:
+        """The modules that are ghosts now."""
+        return self._ghosts
+
+    def reset(self) -> None:
+        """The initial ghosts, then the drop and settle of :class:`MujocoRobot`."""
+        model = self.model
+        if self._original is None:
+            self._original = (
+                model.body_mass.copy(),
+                model.body_inertia.copy(),
+                model.geom_contype.copy(),
+                model.geom_conaffinity.copy(),
+                model.pair_margin.copy(),
+            )
+        self.set_ghosts(self._initial_ghosts)
+        super().reset()
+
+    def set_ghosts(self, modules: Iterable[int]) -> None:
+        """Make exactly ``modules`` ghosts; every other module real (mass, collisions)."""
+        wanted = frozenset(int(m) for m in modules)
+        if wanted == self._ghosts:
+            return
+        mj, model, data = self._mj, self.model, self.data
+        mass, inertia, contype, conaffinity, margin = self._original  # type: ignore[misc]
+        ghost_bodies = {self.half_bodies[(m, h)] for m in wanted for h in ("lower", "upper")}
+        for body in {
+            self.half_bodies[(m, h)] for m in wanted ^ self._ghosts for h in ("lower", "upper")
+        }:
+            factor = GHOST_MASS_FACTOR if body in ghost_bodies else 1.0
+            model.body_mass[body] = mass[body] * factor
+            model.body_inertia[body] = inertia[body] * factor
+        geoms = np.isin(model.geom_bodyid, sorted(ghost_bodies))
+        model.geom_contype[:] = np.where(geoms, 0, contype)
+        model.geom_conaffinity[:] = np.where(geoms, 0, conaffinity)
+        # Explicit pairs ignore contype/conaffinity: a pair with a ghost never comes
+        # within a margin of minus one metre.
+        if model.npair:
+            ghost_pair = geoms[model.pair_geom1] | geoms[model.pair_geom2]
+            model.pair_margin[:] = np.where(ghost_pair, -1.0, margin)
+        # The masses of the subtrees (centre of mass) and the constants derived from the
+        # masses; mj_setConst works on ``data``, so the state is kept around it.
+        spec = mj.mjtState.mjSTATE_FULLPHYSICS
+        state = np.empty(mj.mj_stateSize(model, spec))
+        mj.mj_getState(model, data, state, spec)
+        mj.mj_setConst(model, data)
+        mj.mj_setState(model, data, state, spec)
+        mj.mj_forward(model, data)
+        self._ghosts = wanted
+        self._settled = None  # the settled state belongs to the other ghosts
+
+
+def reconfigurable_robot(
+    robot: Robot, *, engine: str = "bullet", ghosts: Iterable[int] = (), **options: object
+) -> ReconfigurableRobot | MujocoReconfigurableRobot:
+    """The full robot of a scenario on ``engine`` (``"bullet"`` or ``"mujoco"``).
+
+    Raises:
+        SimError: another engine.
+    """
+    classes = {"bullet": ReconfigurableRobot, "mujoco": MujocoReconfigurableRobot}
+    if engine not in classes:
+        raise SimError(
+            f"live reconfiguration needs the bullet or mujoco engine, not {engine!r}",
+            field="engine",
+        )
+    return classes[engine](robot, ghosts=ghosts, **options)  # type: ignore[arg-type]
+
+
 @dataclass(frozen=True)
 class PhaseReport:
     """One stretch of time between events.
@@ -225,6 +320,7 @@ class ScenarioRun:
     events: list[EventReport]
     trajectory: np.ndarray = field(repr=False)
     failed: bool = False
+    engine: str = "bullet"
 
     def to_json(self) -> dict[str, object]:
         """JSON-able summary (NaN becomes None)."""
@@ -236,6 +332,7 @@ class ScenarioRun:
 
         return {
             "scenario": self.scenario,
+            "engine": self.engine,
             "protocol": self.protocol,
             "sim_time_s": self.sim_time_s,
             "wall_s": self.wall_s,
@@ -260,6 +357,7 @@ def run_scenario(
     settings: SimSettings | None = None,
     servo: object = "futaba3003s",
     time_s: float | None = None,
+    engine: str = "bullet",
 ) -> ScenarioRun:
     """Simulate ``scenario``: the robot walks, modules join and leave, the gait follows.
 
@@ -272,6 +370,7 @@ def run_scenario(
         settings: physics settings (fast defaults).
         servo: built-in servo name or a ``hormodular.cad.Servo``.
         time_s: run only this long (events after it are left out).
+        engine: ``"bullet"`` (PyBullet, default) or ``"mujoco"``.
 
     Returns:
         The :class:`ScenarioRun` with one phase per stretch between events.
@@ -293,8 +392,9 @@ def run_scenario(
     robot = scenario.robot
     mated = [k for k in robot.links if k not in scenario.detached_at_start]
     ghosts = [m for group in components(len(robot.modules), mated)[1:] for m in group]
-    sim = ReconfigurableRobot(
+    sim = reconfigurable_robot(
         robot,
+        engine=engine,
         ghosts=ghosts,
         servo=servo,
         settings=settings,
@@ -335,7 +435,7 @@ def run_scenario(
         sim.close()
     reports = _event_reports(events, phases, controller.changes)
     return ScenarioRun(
-        scenario.name, protocol, end_s, wall, phases, reports, trajectory, failed=failed
+        scenario.name, protocol, end_s, wall, phases, reports, trajectory, failed, engine
     )
 
 

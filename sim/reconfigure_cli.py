@@ -32,6 +32,7 @@ def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
         "reconfigure",
         help="live reconfiguration: modules join and leave a walking robot",
         description="Run a reconfiguration scenario (bundled name or YAML file) in PyBullet "
+        "or MuJoCo "
         "and report each event's detection latency and the speed before and after.",
     )
     parser.add_argument(
@@ -47,6 +48,9 @@ def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
         help="hormone protocol (default: the scenario's, usually general)",
     )
     _add_imu_option(parser)
+    parser.add_argument(
+        "--engine", choices=("bullet", "mujoco"), default="bullet", help="physics engine"
+    )
     parser.add_argument("--seed", type=argtypes.seed, default=0, help="IMU noise seed (0)")
     parser.add_argument("--time", type=argtypes.sim_seconds, default=None, help="simulated seconds")
     parser.add_argument("--plot", type=Path, help="draw distance, phases and events into a PNG")
@@ -213,6 +217,7 @@ def reconfigure_command(args: argparse.Namespace) -> int:
         imu_noise_deg=args.imu_noise,
         seed=args.seed,
         time_s=args.time,
+        engine=args.engine,
     )
     if args.plot:
         from hormodular.sim.reconfigure_plot import plot_scenario_run

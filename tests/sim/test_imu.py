@@ -20,8 +20,8 @@ from hormodular.controller.role_table import bundled_role_library
 from hormodular.robots import load_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.imu import (
-    ImuSimulatedRobot,
     SimulatedIMU,
+    imu_robot,
     max_angle_error_deg,
     orientation_from_rotation,
     rotation_noise,
@@ -74,12 +74,17 @@ def test_bad_imu_settings_are_errors():
         SimulatedIMU(None, half="middle")  # type: ignore[arg-type]
 
 
-@pytest.fixture(scope="module")
-def simulators():
-    sims = {name: ImuSimulatedRobot(load_robot(name)) for name in THESIS_ROBOTS}
+@pytest.fixture(scope="module", params=["bullet", "mujoco"])
+def simulators(request):
+    sims = {name: imu_robot(load_robot(name), engine=request.param) for name in THESIS_ROBOTS}
     yield sims
     for sim in sims.values():
         sim.close()
+
+
+def test_the_imu_needs_a_3d_engine():
+    with pytest.raises(SimError, match="bullet or mujoco"):
+        imu_robot(load_robot("Kusanagi-2"), engine="planar")
 
 
 @pytest.mark.slow

@@ -174,3 +174,21 @@ def test_non_adjacent_bodies_collide_when_a_snake_coils_up():
         assert touching and min(touching) > -0.002
     finally:
         sim.close()
+
+
+@pytest.mark.slow
+def test_one_body_per_half_welded_is_the_same_robot():
+    """``merge_fixed_links=False`` (reconfiguration's model): bolted halves are bodies
+    without a joint; MuJoCo welds them, so the walk is the merged model's up to rounding."""
+    quad = load_robot("MultiDof-9-quad")
+    text = mjcf_text(assemble(quad, geometry_for("futaba3003s")), merged=False)
+    assert text.count("<body ") == 2 * quad.module_count
+    assert text.count('type="hinge"') == quad.module_count
+    gait = wave_gait(quad, 40.0, 0.0, 90.0)
+    speeds = [
+        evaluate_gait(
+            quad, gait, 1.0, time_s=5.0, engine="mujoco", settings=SimSettings(merge_fixed_links=m)
+        ).speed_cm_s
+        for m in (True, False)
+    ]
+    assert speeds[1] == pytest.approx(speeds[0], rel=0.02)

@@ -15,13 +15,14 @@ from hormodular.cli import build_parser
 from hormodular.controller import FrequencyTable, ModularRobot, discover
 from hormodular.controller.role_table import bundled_role_library
 from hormodular.robots import Link, load_robot
-from hormodular.sim.bullet import SimulatedRobot
+from hormodular.sim.episode import simulated_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.reconfigure import (
     GHOST_MASS_FACTOR,
     TRANSIENT_S,
     ReconfigurableRobot,
     components,
+    reconfigurable_robot,
     run_scenario,
     sub_robot,
 )
@@ -146,12 +147,45 @@ def test_ghosts_weigh_nothing_and_touch_nothing():
 
 
 @pytest.mark.slow
-def test_a_ghost_limb_does_not_change_the_tripod_walk():
+def test_mujoco_ghosts_weigh_nothing_and_touch_nothing():
+    quad = load_robot("MultiDof-9-quad")
+    sim = reconfigurable_robot(quad, engine="mujoco", ghosts=[7, 8])
+    try:
+        model, data = sim.model, sim.data
+        bodies = {sim.half_bodies[(m, h)] for m in (7, 8) for h in ("lower", "upper")}
+        assert len(bodies) == 4  # one body per half: the ghost is exactly the module
+        touching = {int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom}
+        assert not touching & bodies
+        full = sim._original[0]
+        for body in bodies:
+            assert model.body_mass[body] == pytest.approx(full[body] * GHOST_MASS_FACTOR)
+        # The centre of mass weighs the ghost as it is now: the tripod's own.
+        assert model.body_subtreemass[1] == pytest.approx(
+            full.sum() - 0.999 * full[list(bodies)].sum()
+        )
+        sim.set_ghosts([])
+        assert sim.ghosts == frozenset() and model.body_subtreemass[1] == pytest.approx(full.sum())
+        sim.advance(0.5)  # plugged in: the limb rests on the ground like the quad's
+        touching = {int(model.geom_bodyid[g]) for c in data.contact[: data.ncon] for g in c.geom}
+        assert touching & bodies
+        sim.reset()
+        assert sim.ghosts == frozenset({7, 8})
+    finally:
+        sim.close()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_a_ghost_limb_does_not_change_the_tripod_walk(engine):
     """The quad with its front limb as a ghost walks like the tripod itself."""
     speeds = []
     for name, ghosts in (("MultiDof-7-tripod", []), ("MultiDof-9-quad", [7, 8])):
         robot = load_robot(name)
-        sim = ReconfigurableRobot(robot, ghosts=ghosts) if ghosts else SimulatedRobot(robot)
+        sim = (
+            reconfigurable_robot(robot, engine=engine, ghosts=ghosts)
+            if ghosts
+            else simulated_robot(robot, engine=engine)
+        )
         controller = ModularRobot(
             robot, sim, bundled_role_library(), FrequencyTable({}), protocol="general"
         )
@@ -165,9 +199,10 @@ def test_a_ghost_limb_does_not_change_the_tripod_walk():
 
 
 @pytest.mark.slow
-def test_short_tripod_quad_tripod_is_detected_within_the_thesis_bound():
-    run = run_scenario(parse_scenario(SHORT))
-    assert not run.failed
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_short_tripod_quad_tripod_is_detected_within_the_thesis_bound(engine):
+    run = run_scenario(parse_scenario(SHORT), engine=engine)
+    assert not run.failed and run.engine == engine
     assert [p.configuration for p in run.phases] == [
         "MultiDof-7-tripod",
         "MultiDof-9-quad",
@@ -229,6 +264,12 @@ def test_cli_reconfigure_json_and_errors(tmp_path, capsys):
     # (docs/hormones.md): the quad is never recognised; losing the limb is.
     assert [p["recognised"] for p in result["phases"]] == [True, False, True]
     assert [e["within_bound"] for e in result["events"]] == [False, True]
+    assert _run_cli(["sim", "reconfigure", str(scenario), "--engine", "mujoco", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["engine"] == "mujoco" and result["protocol"] == "general"
+    assert [p["recognised"] for p in result["phases"]] == [True, True, True]
+    with pytest.raises(SystemExit):
+        _run_cli(["sim", "reconfigure", str(scenario), "--engine", "planar"])
     with pytest.raises(SimError):
         _run_cli(["sim", "reconfigure", str(tmp_path / "missing.yaml")])
     with pytest.raises(SystemExit) as refused:  # checked while parsing (hormodular.argtypes)
@@ -237,8 +278,10 @@ def test_cli_reconfigure_json_and_errors(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_cli_sim_run_general_protocol_with_imu(capsys):
-    argv = ["sim", "run", "MultiDof-7-tripod", "--controller", "hormone", "--time", "1.5"]
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_cli_sim_run_general_protocol_with_imu(capsys, engine):
+    argv = ["sim", "run", "MultiDof-7-tripod", "--engine", engine, "--controller", "hormone"]
+    argv += ["--time", "1.5"]
     assert _run_cli([*argv, "--protocol", "general", "--imu-noise", "3", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert (
@@ -278,7 +321,8 @@ def test_doc_example_output(capsys):
 
 
 @pytest.mark.slow
-def test_reconfigurable_robot_keeps_the_interface_contract():
+@pytest.mark.parametrize("engine", ["bullet", "mujoco"])
+def test_reconfigurable_robot_keeps_the_interface_contract(engine):
     from hormodular.controller.interface_contract import check_robot_interface
     from hormodular.sim.settings import SimSettings
 
@@ -287,8 +331,11 @@ def test_reconfigurable_robot_keeps_the_interface_contract():
     def factory():
         # Kusanagi-3 with its last module a ghost: 3 joints, one of them weightless.
         made.append(
-            ReconfigurableRobot(
-                load_robot("Kusanagi-3"), ghosts=[2], settings=SimSettings(settle_s=0.3)
+            reconfigurable_robot(
+                load_robot("Kusanagi-3"),
+                engine=engine,
+                ghosts=[2],
+                settings=SimSettings(settle_s=0.3),
             )
         )
         return made[-1]
