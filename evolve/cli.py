@@ -33,6 +33,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--de-f", type=float, default=1.0, help="DE differential weight F (1)")
     run.add_argument("--de-cr", type=float, default=0.9, help="DE crossover rate CR (0.9)")
     run.add_argument("--sigma0", type=float, default=0.5, help="CMA-ES initial step size (0.5)")
+    run.add_argument(
+        "--genome-key",
+        choices=("id", "role"),
+        default="id",
+        help="one row of genes per distinct final module ID (id, the thesis') or per "
+        "general-protocol role ID (role: every position its own parameters)",
+    )
     servo = run.add_mutually_exclusive_group()
     servo.add_argument("--servo", default="futaba3003s", help="built-in servo (futaba3003s)")
     servo.add_argument("--servo-file", type=Path, help="servo description file")
@@ -221,6 +228,7 @@ def _spec_from_args(args: argparse.Namespace) -> Any:
         cmaes_sigma0=args.sigma0,
         servo=str(args.servo_file.resolve()) if args.servo_file else args.servo,
         pcb=str(args.pcb_file.resolve()) if args.pcb_file else args.pcb,
+        genome_key=args.genome_key,
     )
 
 
@@ -265,8 +273,14 @@ def _summary(args: argparse.Namespace, evolution: Any) -> None:
         print(
             f"best {best.speed_cm_s:.2f} cm/s at {best.frequency_hz:.3f} Hz (generation "
             f"{best.generation} of {evolution.generation}, {evolution.evaluations} evaluations, "
-            f"{evolution.wall_s:.1f} s); gait table in {args.out / 'gait-table.txt'}"
+            f"{evolution.wall_s:.1f} s); {_gait_file(evolution, args.out)}"
         )
+
+
+def _gait_file(evolution: Any, out: Path) -> str:
+    if evolution.genome.key == "role":
+        return f"role table in {out / 'role-gait-table.txt'}"
+    return f"gait table in {out / 'gait-table.txt'}"
 
 
 def _plot(args: argparse.Namespace) -> int:

@@ -9,13 +9,15 @@ from __future__ import annotations
 import functools
 import logging
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from hormodular.errors import HormodularError
 
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
+    from hormodular.controller.role_table import RoleGaitTable
     from hormodular.robots import Robot
     from hormodular.sim import Episode
 
@@ -31,18 +33,21 @@ DEFAULT_SERVO = "futaba3003s"
 class EvaluationTask:
     """One individual to evaluate: everything a worker needs, as plain values.
 
-    ``rows`` are ``(module_id, amplitude_deg, offset_deg, phase_deg)``; ``genes`` is the raw
-    genome (for fitness functions that score genes directly, e.g. analytic test functions).
+    ``rows`` are ``(module_id, amplitude_deg, offset_deg, phase_deg)``, keyed by final module
+    ID, or by role ID when ``signature`` (the robot's configuration signature) is given;
+    ``genes`` is the raw genome (for fitness functions that score genes directly, e.g.
+    analytic test functions).
     """
 
     robot: str
     genes: tuple[float, ...]
-    rows: tuple[tuple[int, float, float, float], ...]
+    rows: tuple[tuple[int | str, float, float, float], ...]
     frequency_hz: float
     time_s: float
     engine: str
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
+    signature: str | None = None
 
 
 @functools.lru_cache(maxsize=16)
@@ -72,7 +77,7 @@ def _load_robot(name_or_path: str) -> Robot:
 
 def simulate_individual(
     robot: str | Robot,
-    gait_table: GaitTable,
+    gait_table: GaitTable | RoleGaitTable,
     frequency_hz: float,
     time_s: float,
     engine: str,
@@ -81,7 +86,8 @@ def simulate_individual(
     servo: str = DEFAULT_SERVO,
     pcb: str | None = None,
 ) -> Episode:
-    """Simulate one open-loop episode of ``gait_table``.
+    """Simulate one episode of ``gait_table``: open loop, or for a role table under the
+    hormone controller's general protocol (the modules discover their roles first).
 
     Every episode is a pure function of its arguments: the simulator rebuilds its world on
     ``reset()``, so results do not depend on what the worker process simulated before (which
@@ -89,23 +95,30 @@ def simulate_individual(
 
     Args:
         robot: a bundled robot name, a robot file path, or a loaded robot.
-        gait_table: parameters keyed by final module ID.
+        gait_table: parameters keyed by final module ID, or a role table (general
+            protocol's role IDs).
         frequency_hz: oscillator frequency of the configuration.
         time_s: simulated evaluation time.
         engine: ``"bullet"``, ``"planar"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
         servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
     """
+    from hormodular.controller.role_table import RoleGaitTable
     from hormodular.sim import evaluate_gait
 
     loaded = _load_robot(robot) if isinstance(robot, str) else robot
+    # A role table is walked as the general protocol walks it: the hormone controller,
+    # discovery included, so that `sim run --controller hormone --role-table` replays
+    # the very episode that was scored.
+    by_role = isinstance(gait_table, RoleGaitTable)
     return evaluate_gait(
         loaded,
         gait_table,
         frequency_hz,
         time_s=time_s,
         engine=engine,
-        controller="open-loop",
+        controller="hormone" if by_role else "open-loop",
+        protocol="general",
         record_fps=record_fps,
         servo=load_run_servo(servo, pcb),
     )
@@ -143,17 +156,30 @@ def _scored(episode: Episode, robot: object, frequency_hz: float) -> float:
     return speed
 
 
+def gait_of_rows(
+    rows: Iterable[Sequence[Any]], frequency_hz: float, *, signature: str | None = None
+) -> GaitTable | RoleGaitTable:
+    """The gait of ``(key, A, O, Φ)`` rows: a gait table keyed by final module ID, or with
+    ``signature`` a role table keyed by role ID (the general protocol's)."""
+    from hormodular.controller import GaitParameters, GaitTable
+    from hormodular.controller.role_table import RoleGaitTable
+
+    entries = {
+        key: GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p) for key, a, o, p in rows
+    }
+    if signature is None:
+        return GaitTable(entries={int(k): v for k, v in entries.items()})
+    return RoleGaitTable(
+        signature=signature,
+        entries={str(k): v for k, v in entries.items()},
+        frequency_hz=frequency_hz,
+    )
+
+
 def simulate_task(task: EvaluationTask, *, record_fps: float | None = None) -> Episode:
     """Simulate the episode of ``task``: its gait rows on its robot, servo and board
     (recorded for the 3-D viewer at ``record_fps`` when given)."""
-    from hormodular.controller import GaitParameters, GaitTable
-
-    table = GaitTable(
-        entries={
-            module_id: GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p)
-            for module_id, a, o, p in task.rows
-        }
-    )
+    table = gait_of_rows(task.rows, task.frequency_hz, signature=task.signature)
     return simulate_individual(
         task.robot,
         table,

@@ -18,7 +18,13 @@ Keying by FINAL module ID (what the thesis protocol of :func:`hormodular.control
 assigns) makes the result a gait table the hormone controller can use directly: the thesis
 protocol looks it up as it is, the general protocol (the controller's default) after re-keying
 it by role (``role_table_from_gait_table``; evolve writes both files). Modules that share an ID
-(symmetric positions) share one set of genes, because one gait-table row drives them all.
+(symmetric positions, the middle of a snake) share one set of genes, because one gait-table row
+drives them all.
+
+Keying by ROLE ID (``key="role"``): the general protocol gives every module of a robot its own
+role ID (its path from the head, ``H``, ``H/B``, ``H/B/B``...), so every position gets its own
+three genes, and the result is a role table (``hormodular.controller.role_table.RoleGaitTable``,
+keyed by the configuration signature) that the general protocol replays as it is.
 """
 
 from __future__ import annotations
@@ -33,6 +39,7 @@ from hormodular.evolve.errors import EvolveError
 
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
+    from hormodular.controller.role_table import RoleGaitTable
     from hormodular.robots import Robot
 
 
@@ -88,11 +95,16 @@ def thesis_bounds(robot_name: str) -> GaitBounds:
     return _THESIS_BOUNDS.get(robot_name.strip().lower(), DEFAULT_BOUNDS)
 
 
+#: What a genome's rows are keyed by: the thesis' final module ID, or the general
+#: protocol's role ID.
+GENOME_KEYS = ("id", "role")
+
+
 @dataclass(frozen=True)
 class DecodedModule:
-    """Oscillator parameters of one gait-table row."""
+    """Oscillator parameters of one gait-table row (``module_id``: final ID or role ID)."""
 
-    module_id: int
+    module_id: int | str
     amplitude_deg: float
     offset_deg: float
     phase_deg: float
@@ -102,25 +114,46 @@ class GaitGenome:
     """Codec between genes in ``[-1, 1]^dim`` and a gait table plus one frequency.
 
     Args:
-        ids: final module ID of each module, in module-index order
-            (``discover(robot, protocol="thesis").ids`` values sorted by index).
+        ids: key of each module's row, in module-index order: its final module ID
+            (``discover(robot, protocol="thesis").ids`` values sorted by index), or, with
+            ``key="role"``, its general-protocol role ID.
         bounds: limits of the decoded parameters.
         configuration_id: the configuration ID the modules discover (keys the frequency table).
+        key: ``"id"`` (final module IDs) or ``"role"`` (role IDs; needs ``signature``).
+        signature: the configuration signature of the robot (role keys only).
     """
 
     def __init__(
-        self, ids: Sequence[int], bounds: GaitBounds, *, configuration_id: int | None = None
+        self,
+        ids: Sequence[int | str],
+        bounds: GaitBounds,
+        *,
+        configuration_id: int | None = None,
+        key: str = "id",
+        signature: str | None = None,
     ) -> None:
         if not ids:
             raise EvolveError("a robot needs at least one module", field="ids")
-        self.module_ids = [int(i) for i in ids]
-        self.ids: list[int] = list(dict.fromkeys(self.module_ids))  # distinct, first-seen order
+        if key not in GENOME_KEYS:
+            raise EvolveError(f"must be one of {', '.join(GENOME_KEYS)}, got {key!r}", field="key")
+        if key == "role" and not signature:
+            raise EvolveError("role keys need the configuration signature", field="signature")
+        self.key = key
+        self.signature = signature if key == "role" else None
+        self.module_ids: list[int | str] = [str(i) if key == "role" else int(i) for i in ids]
+        # distinct, first-seen order
+        self.ids: list[int | str] = list(dict.fromkeys(self.module_ids))
         self.bounds = bounds
         self.configuration_id = configuration_id
 
     @classmethod
     def for_robot(
-        cls, robot: Robot, bounds: GaitBounds | None = None, *, protocol: str = "thesis"
+        cls,
+        robot: Robot,
+        bounds: GaitBounds | None = None,
+        *,
+        protocol: str = "thesis",
+        key: str = "id",
     ) -> GaitGenome:
         """Genome of ``robot`` keyed by the final IDs its modules discover (``protocol``).
 
@@ -128,9 +161,22 @@ class GaitGenome:
         one: its final IDs are the keys of ``gait-table.txt`` (issue 6) and give the
         thesis' gene layout; the general protocol reads the same gait re-keyed by role
         (``role-gait-table.txt``).
+
+        With ``key="role"`` the general protocol's role IDs key the rows instead (one per
+        module) and ``protocol`` is not used.
         """
         from hormodular.controller import discover
 
+        if key == "role":
+            general = discover(robot, protocol="general")
+            modules = sorted(general.modules, key=lambda m: m.index)
+            return cls(
+                [str(m.role_id) for m in modules],
+                bounds or thesis_bounds(robot.name),
+                configuration_id=general.configuration_id,
+                key="role",
+                signature=general.signature,
+            )
         discovery = discover(robot, protocol=protocol)
         ordered = [discovery.ids[index] for index in sorted(discovery.ids)]
         return cls(
@@ -141,7 +187,7 @@ class GaitGenome:
 
     @property
     def dim(self) -> int:
-        """Number of genes: 3 per distinct ID plus the frequency."""
+        """Number of genes: 3 per distinct key (ID or role) plus the frequency."""
         return 3 * len(self.ids) + 1
 
     def _genes(self, genes: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -170,9 +216,15 @@ class GaitGenome:
         return rows, frequency
 
     def decode(self, genes: Sequence[float] | np.ndarray) -> tuple[GaitTable, float]:
-        """Decode into a :class:`~hormodular.controller.GaitTable` and a frequency in Hz."""
+        """Decode into a :class:`~hormodular.controller.GaitTable` and a frequency in Hz.
+
+        Raises:
+            EvolveError: the genome is keyed by role (see :meth:`decode_role_table`).
+        """
         from hormodular.controller import GaitParameters, GaitTable
 
+        if self.key != "id":
+            raise EvolveError("a role-keyed genome decodes into a role table", field="key")
         rows, frequency = self.decode_parameters(genes)
         entries = {
             row.module_id: GaitParameters(
@@ -182,8 +234,34 @@ class GaitGenome:
         }
         return GaitTable(entries=entries), frequency
 
+    def decode_role_table(self, genes: Sequence[float] | np.ndarray) -> RoleGaitTable:
+        """Decode a role-keyed genome into a role table (its frequency in the header).
+
+        Raises:
+            EvolveError: the genome is keyed by final module ID.
+        """
+        from hormodular.controller import GaitParameters
+        from hormodular.controller.role_table import RoleGaitTable
+
+        if self.key != "role":
+            raise EvolveError("an ID-keyed genome decodes into a gait table", field="key")
+        rows, frequency = self.decode_parameters(genes)
+        return RoleGaitTable(
+            signature=str(self.signature),
+            entries={
+                str(row.module_id): GaitParameters(
+                    amplitude_deg=row.amplitude_deg,
+                    offset_deg=row.offset_deg,
+                    phase_deg=row.phase_deg,
+                )
+                for row in rows
+            },
+            frequency_hz=frequency,
+            configuration_id=self.configuration_id,
+        )
+
     def encode(
-        self, rows: Mapping[int, tuple[float, float, float]], frequency_hz: float
+        self, rows: Mapping[int | str, tuple[float, float, float]], frequency_hz: float
     ) -> np.ndarray:
         """Genes for ``{id: (A, O, Φ)}`` and a frequency (inverse of decoding, within bounds).
 
@@ -205,12 +283,15 @@ class GaitGenome:
         return np.clip(genes, -1.0, 1.0)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain dict (JSON): module IDs and bounds."""
-        return {
+        """Plain dict (JSON): module IDs (or role IDs with the key and signature) and bounds."""
+        data = {
             "module_ids": self.module_ids,
             "bounds": self.bounds.to_dict(),
             "configuration_id": self.configuration_id,
         }
+        if self.key != "id":  # ID-keyed states stay as they were
+            data.update(key=self.key, signature=self.signature)
+        return data
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> GaitGenome:
@@ -219,4 +300,6 @@ class GaitGenome:
             list(data["module_ids"]),
             GaitBounds.from_dict(data["bounds"]),
             configuration_id=data.get("configuration_id"),
+            key=data.get("key", "id"),
+            signature=data.get("signature"),
         )

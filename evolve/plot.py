@@ -18,21 +18,17 @@ def best_trajectory(run_dir: Path) -> np.ndarray | None:
 
     Returns ``None`` when the run has no best individual yet or the simulation failed.
     """
-    from hormodular.controller import GaitParameters, GaitTable
-    from hormodular.evolve.fitness import simulate_individual
+    from hormodular.evolve.fitness import gait_of_rows, simulate_individual
     from hormodular.evolve.runner import RunSpec
 
     path = Path(run_dir) / BEST_FILE
     if not path.exists():
         return None
     best = json.loads(path.read_text(encoding="utf-8"))
-    spec = RunSpec.from_dict(read_state(run_dir)["spec"])
-    table = GaitTable(
-        entries={
-            int(module_id): GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p)
-            for module_id, a, o, p in best["rows"]
-        }
-    )
+    state = read_state(run_dir)
+    spec = RunSpec.from_dict(state["spec"])
+    signature = state.get("genome", {}).get("signature")
+    table = gait_of_rows(best["rows"], best["frequency_hz"], signature=signature)
     episode = simulate_individual(
         spec.load_robot(),
         table,

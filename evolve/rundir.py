@@ -3,7 +3,9 @@
 Written after every generation, each file atomically (never half-written)::
 
     DIR/history.jsonl   one GenerationRecord per line
-    DIR/gait-table.txt  best individual's gait table (controller format, keyed by final ID)
+    DIR/gait-table.txt  best individual's gait table (controller format, keyed by final ID;
+                        not written when the genome is keyed by role)
+    DIR/role-gait-table.txt  the same gait keyed by role ID (general protocol)
     DIR/frequency.txt   its frequency, as a frequency table keyed by configuration ID
     DIR/best.json       {"speed_cm_s", "genome", "gait_table", "frequency_hz", "seed", ...}
     DIR/state.json      everything needed to resume (written LAST: it is the commit point)
@@ -63,7 +65,8 @@ def write_run_files(out_dir: Path, evolution: Evolution) -> None:
     write_text_atomic(out_dir / HISTORY_FILE, history)
     best = evolution.best
     if best is not None:
-        write_text_atomic(out_dir / GAIT_TABLE_FILE, best.gait_table)
+        if evolution.genome.key == "id":  # a role-keyed gait has no final-ID table
+            write_text_atomic(out_dir / GAIT_TABLE_FILE, best.gait_table)
         write_text_atomic(
             out_dir / FREQUENCY_FILE, frequency_table_text(best.configuration_id, best.frequency_hz)
         )
@@ -79,6 +82,8 @@ def role_table_text(evolution: Evolution) -> str:
 
     best = evolution.best
     assert best is not None
+    if evolution.genome.key == "role":
+        return best.gait_table  # evolved as a role table
     table = role_table_from_gait_table(
         evolution.spec.load_robot(),
         GaitTable.from_text(best.gait_table, source=GAIT_TABLE_FILE),

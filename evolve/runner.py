@@ -32,7 +32,7 @@ from hormodular.evolve.fitness import (
     evaluate_task,
     load_run_servo,
 )
-from hormodular.evolve.genome import GaitBounds, GaitGenome, thesis_bounds
+from hormodular.evolve.genome import GENOME_KEYS, GaitBounds, GaitGenome, thesis_bounds
 from hormodular.evolve.optimizer import OPTIMIZERS, Optimizer, make_optimizer, optimizer_from_state
 
 if TYPE_CHECKING:
@@ -66,6 +66,8 @@ class RunSpec:
             resumed run finds it).
         pcb: the modules' board, a built-in name or a board file; ``None`` = the servo's
             ``default_pcb``.
+        genome_key: ``"id"`` (thesis: one row per distinct final module ID) or ``"role"``
+            (one row per general-protocol role ID: every position its own parameters).
 
     Raises:
         EvolveError: naming the field at fault (``population``, ``time_s``, ``robot``...).
@@ -84,6 +86,7 @@ class RunSpec:
     cmaes_sigma0: float = 0.5
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
+    genome_key: str = "id"
 
     def __post_init__(self) -> None:
         if self.optimizer not in OPTIMIZERS:
@@ -106,6 +109,11 @@ class RunSpec:
         if self.engine not in ENGINES:
             raise EvolveError(
                 f"unknown engine {self.engine!r} (choose from {', '.join(ENGINES)})", field="engine"
+            )
+        if self.genome_key not in GENOME_KEYS:
+            raise EvolveError(
+                f"unknown genome key {self.genome_key!r} (choose from {', '.join(GENOME_KEYS)})",
+                field="genome_key",
             )
         if not 0.0 <= self.de_f <= 2.0:
             raise EvolveError(f"must be in [0, 2], got {self.de_f}", field="de_f")
@@ -191,7 +199,7 @@ class BestIndividual:
     """The fastest individual of a run so far.
 
     ``genome`` are the raw genes, ``gait_table`` the controller's gait-table text (keyed by final
-    module ID), ``generation`` where it was found.
+    module ID; for a role-keyed run the role-table text), ``generation`` where it was found.
     """
 
     speed_cm_s: float
@@ -235,6 +243,7 @@ def make_task(genome: GaitGenome, genes: np.ndarray, spec: RunSpec) -> Evaluatio
         engine=spec.engine,
         servo=spec.servo,
         pcb=spec.pcb,
+        signature=genome.signature,
     )
 
 
@@ -258,7 +267,9 @@ class Evolution:
         self.spec = spec
         self.evaluator = evaluator
         self.fitness = fitness
-        self.genome = GaitGenome.for_robot(spec.load_robot(), spec.resolved_bounds)
+        self.genome = GaitGenome.for_robot(
+            spec.load_robot(), spec.resolved_bounds, key=spec.genome_key
+        )
         self.optimizer: Optimizer = make_optimizer(
             spec.optimizer,
             self.genome.dim,
@@ -343,12 +354,17 @@ class Evolution:
                 on_generation(record)
 
     def _best_of(self, genes: np.ndarray, speed: float) -> BestIndividual:
-        table, frequency = self.genome.decode(genes)
-        rows, _ = self.genome.decode_parameters(genes)
+        rows, frequency = self.genome.decode_parameters(genes)
+        if self.genome.key == "role":
+            table = self.genome.decode_role_table(genes)
+            table.robot = self.spec.load_robot().name
+            text = table.to_text()
+        else:
+            text = self.genome.decode(genes)[0].to_text()
         return BestIndividual(
             speed_cm_s=speed,
             genome=[float(g) for g in genes],
-            gait_table=table.to_text(),
+            gait_table=text,
             frequency_hz=frequency,
             seed=self.spec.seed,
             generation=self.generation,

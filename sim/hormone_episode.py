@@ -29,7 +29,8 @@ def hormone_tables(
     """``(gait tables, frequency table)`` for ``ModularRobot`` under ``protocol``.
 
     General: the bundled role tables, then ``role_tables``, then ``gait_table`` (keyed by
-    final module ID) re-keyed by role for this robot's signature, later ones winning.
+    final module ID) re-keyed by role for this robot's signature, or a ``RoleGaitTable``
+    as it is, later ones winning.
     Thesis: ``gait_table`` with ``frequency_hz`` for the configuration the robot discovers.
 
     Raises:
@@ -38,7 +39,11 @@ def hormone_tables(
             robot's IDs (general protocol, when re-keying it).
     """
     from hormodular.controller import FrequencyTable, discover
-    from hormodular.controller.role_table import bundled_role_library, role_table_from_gait_table
+    from hormodular.controller.role_table import (
+        RoleGaitTable,
+        bundled_role_library,
+        role_table_from_gait_table,
+    )
 
     if protocol not in PROTOCOLS:
         raise SimError(
@@ -47,7 +52,9 @@ def hormone_tables(
         )
     if protocol == "general":
         tables: dict[str, object] = {**bundled_role_library(), **dict(role_tables or {})}
-        if gait_table is not None:
+        if isinstance(gait_table, RoleGaitTable):  # keyed by role already
+            tables[gait_table.signature] = gait_table
+        elif gait_table is not None:
             own = role_table_from_gait_table(robot, gait_table, frequency_hz)  # type: ignore[arg-type]
             tables[own.signature] = own
         return tables, FrequencyTable({})
