@@ -64,10 +64,12 @@ def rotation_noise(rng: np.random.Generator, noise_deg: float) -> np.ndarray:
 
 
 class SimulatedIMU:
-    """Reads every module's orientation of a :class:`SimulatedRobot` from PyBullet.
+    """Reads every module's orientation of a simulated robot from its body poses.
 
     Args:
-        sim: the simulated robot (its physics client must be open).
+        sim: the simulated robot: PyBullet's ``SimulatedRobot`` or MuJoCo's
+            ``MujocoRobot`` (anything with ``assembly`` and ``half_rotations(half)``), its
+            physics loaded.
         noise_deg: standard deviation (degrees) of each component of the rotation-vector
             error added to every reading, in the module frame; 0 = exact.
         seed: seed of the noise (``numpy.random.default_rng``); every reading draws new
@@ -80,7 +82,7 @@ class SimulatedIMU:
 
     def __init__(
         self,
-        sim: SimulatedRobot,
+        sim: SimulatedRobot | MujocoRobot,
         *,
         noise_deg: float = 0.0,
         seed: int | None = 0,
