@@ -8,10 +8,10 @@ the app's lifespan from :class:`ServiceSettings`, never at import.
 from __future__ import annotations
 
 import asyncio
-import dataclasses
 import json
 import logging
 import secrets
+import time
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
@@ -21,7 +21,7 @@ from typing import Annotated, Any, Literal
 import platformdirs
 from fastapi import APIRouter, Depends, FastAPI, Header, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, PlainTextResponse
+from fastapi.responses import FileResponse, JSONResponse, PlainTextResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
@@ -31,6 +31,9 @@ from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
+from hormodular.evolve.raydriver import SupervisedRayExecutor
+from hormodular.evolve.runner import RunSpec
+from hormodular.evolve.service.memstore import MEMORY_URL, MemoryRunStore
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
@@ -38,12 +41,17 @@ from hormodular.evolve.service.schemas import (
     Health,
     ReplayOut,
     RunDetail,
-    RunRequest,
     RunSummary,
     RunTimings,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
-from hormodular.evolve.service.store import FINAL_STATUSES, RunRecord, RunStore
+from hormodular.evolve.service.store import (
+    FINAL_STATUSES,
+    RunRecord,
+    RunStore,
+    StoreUnavailable,
+)
+from hormodular.inputs import problems_of
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
 
@@ -83,6 +91,37 @@ class ServiceError(HormodularError):
 
 
 # -- application state ---------------------------------------------------------------------
+class RunWatch:
+    """The runs' current records, read from the store at most once per ``max_age_s`` per run.
+
+    Every event stream of a run asks for the run's record each poll; with many clients that
+    was two database reads per stream and poll. The streams of one run now share one read
+    (single flight per run), and ask for the history only when a new generation is there.
+    Used from the event loop only.
+    """
+
+    def __init__(self, store: RunStore, max_age_s: float) -> None:
+        self._store = store
+        self._max_age_s = max_age_s
+        self._seen: dict[str, tuple[float, RunRecord | None]] = {}
+        self._locks: dict[str, asyncio.Lock] = {}
+
+    async def run(self, run_id: str) -> RunRecord | None:
+        """The run's record, at most ``max_age_s`` old; ``None`` when it does not exist."""
+        lock = self._locks.setdefault(run_id, asyncio.Lock())
+        async with lock:
+            seen = self._seen.get(run_id)
+            now = time.monotonic()
+            if seen is None or now - seen[0] >= self._max_age_s:
+                record = await run_in_threadpool(self._store.get_run, run_id)
+                seen = self._seen[run_id] = (time.monotonic(), record)
+                if len(self._seen) > 1000:  # forget runs nobody watches any more
+                    for old in [k for k, (t, _) in self._seen.items() if now - t > 60]:
+                        self._seen.pop(old, None)
+                        self._locks.pop(old, None)
+            return seen[1]
+
+
 @dataclass
 class ServiceContext:
     """What the routes need, built in the lifespan."""
@@ -92,14 +131,18 @@ class ServiceContext:
     scheduler: Scheduler
     executor: Executor
     backend: str
+    watch: RunWatch
+
+
+def open_store(url: str) -> RunStore:
+    """The store named by ``--db``: :data:`MEMORY_URL` or an SQL database URL."""
+    return MemoryRunStore() if url == MEMORY_URL else SqlRunStore(url)
 
 
 def make_executor(settings: ServiceSettings) -> Executor:
     """The shared evaluation executor named by the settings."""
     if settings.executor == "ray":
-        from hormodular.evolve.rayexec import RayExecutor
-
-        return RayExecutor(settings.ray_address, workers=settings.workers)
+        return SupervisedRayExecutor(settings.ray_address, workers=settings.workers)
     return ResilientProcessPool(settings.workers)
 
 
@@ -113,7 +156,7 @@ def create_app(
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        store = SqlRunStore(settings.db_url)
+        store = open_store(settings.db_url)
         executor = executor_factory(settings)
         scheduler = Scheduler(
             store,
@@ -128,7 +171,12 @@ def create_app(
             warm_up()  # workers boot while the server starts, not during the first run
         scheduler.start()
         app.state.service = ServiceContext(
-            settings, store, scheduler, executor, backend=store.backend
+            settings,
+            store,
+            scheduler,
+            executor,
+            backend=store.backend,
+            watch=RunWatch(store, settings.events_poll_s),
         )
         try:
             yield
@@ -148,6 +196,7 @@ def create_app(
         static_url="/docs-assets",
     )
     app.include_router(_api_router())
+    app.add_exception_handler(StoreUnavailable, _store_unavailable)
     # Before /static, which would otherwise take /static/viewer/... too.
     # The 3-D viewer's scripts (three.js bundle, viewer) are those of ``sim view`` pages.
     app.mount("/static/viewer", StaticFiles(directory=VIEWER_STATIC_DIR), name="viewer")
@@ -156,13 +205,13 @@ def create_app(
 
     def openapi() -> dict[str, Any]:
         # POST /api/runs reads its body by hand (JSON or multipart), so FastAPI does not see
-        # RunRequest: add its schema to the components the request body refers to.
+        # RunSpec: add its schema to the components the request body refers to.
         schema = generate_openapi()
         components = schema.setdefault("components", {}).setdefault("schemas", {})
-        if "RunRequest" not in components:
-            request = RunRequest.model_json_schema(ref_template="#/components/schemas/{model}")
+        if "RunSpec" not in components:
+            request = RunSpec.model_json_schema(ref_template="#/components/schemas/{model}")
             components.update(request.pop("$defs", {}))
-            components["RunRequest"] = request
+            components["RunSpec"] = request
         return schema
 
     app.openapi = openapi  # type: ignore[method-assign]
@@ -172,6 +221,12 @@ def create_app(
         return FileResponse(STATIC_DIR / "index.html")
 
     return app
+
+
+async def _store_unavailable(request: Request, error: Exception) -> JSONResponse:
+    """503 with ``Retry-After`` while the database cannot be reached (a restart, an outage)."""
+    message = error.message if isinstance(error, StoreUnavailable) else str(error)
+    return JSONResponse({"detail": message}, status_code=503, headers={"Retry-After": "5"})
 
 
 # Dependencies that only read memory are ``async`` so that FastAPI does not send each of
@@ -265,11 +320,12 @@ def detail(run: RunRecord) -> RunDetail:
 # -- creating runs -------------------------------------------------------------------------
 async def _read_request(
     request: Request, settings: ServiceSettings
-) -> tuple[RunRequest, bytes, str | None]:
+) -> tuple[dict[str, Any], bytes, str | None]:
     """The run request from a JSON body or a multipart form (fields + ``robot_file``).
 
     Returns:
-        ``(request, uploaded bytes, uploaded file name)``.
+        ``(fields, uploaded bytes, uploaded file name)``; the fields are validated as a
+        :class:`RunSpec` by :func:`_create`.
     """
     content_type = request.headers.get("content-type", "")
     upload = b""
@@ -302,15 +358,12 @@ async def _read_request(
             raise invalid("body", "not valid JSON") from None
     if len(upload) > settings.max_upload_bytes:
         raise HTTPException(413, f"robot file larger than {settings.max_upload_bytes} bytes")
-    try:
-        return RunRequest.model_validate(payload), upload, filename
-    except ValidationError as error:
-        raise RequestValidationError(
-            [{**e, "loc": ("body", *e["loc"])} for e in error.errors(include_url=False)]
-        ) from None
+    if not isinstance(payload, dict):
+        raise invalid("body", "must be a JSON object of RunSpec fields")
+    return payload, upload, filename
 
 
-def _check_budget(body: RunRequest, settings: ServiceSettings) -> None:
+def _check_budget(body: RunSpec, settings: ServiceSettings) -> None:
     limits = (
         ("population", body.population, settings.max_population),
         ("generations", body.generations, settings.max_generations),
@@ -344,51 +397,55 @@ def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
     from hormodular.robots import robot_from_bytes, robot_to_yaml
 
     try:
+        source = _upload_source(filename)
         robot = robot_from_bytes(
-            data, source=_upload_source(filename), default_name="uploaded-robot"
+            data, source=source, default_name="uploaded-robot", suffix=PurePosixPath(source).suffix
         )
     except HormodularError as error:
         raise invalid("robot_file", error.message) from None
     return robot.name, robot_to_yaml(robot)
 
 
+def _run_spec(fields: dict[str, Any], robot: str) -> RunSpec:
+    """The request's :class:`RunSpec` (its robot chosen), or a 422 naming every bad field."""
+    from hormodular.cad import builtin_pcbs, builtin_servos
+
+    for key, known in (("servo", builtin_servos()), ("pcb", builtin_pcbs())):
+        if key in fields and fields[key] not in known:
+            raise invalid(key, f"this service builds only {', '.join(known)}", fields[key])
+    try:
+        return RunSpec.model_validate({**fields, "robot": robot})
+    except ValidationError as error:
+        raise RequestValidationError(
+            [
+                {"type": "value_error", "loc": ("body", *field.split(".")), "msg": problem}
+                for field, problem in problems_of(error, RunSpec)
+            ]
+        ) from None
+    except HormodularError as error:  # the robot, servo or board cannot make the run
+        raise invalid(error.field or "body", error.problem) from None
+
+
 def _create(
-    body: RunRequest, upload: bytes, filename: str | None, service: ServiceContext
+    fields: dict[str, Any], upload: bytes, filename: str | None, service: ServiceContext
 ) -> RunRecord:
     """Validate the request against the engine and store the run (runs in a thread)."""
-    from hormodular.evolve.errors import EvolveError
-    from hormodular.evolve.runner import RunSpec
     from hormodular.robots import bundled_robot_names
 
     robot_yaml: str | None = None
+    given = fields.get("robot")
     if upload:
         robot_name, robot_yaml = _parse_upload(upload, filename)
         robot = str(materialise_robot(robot_yaml, service.settings.robots_dir))
-    elif body.robot is None:
+    elif given is None:
         raise invalid("robot", "give a bundled robot name or upload a robot_file")
-    elif body.robot not in bundled_robot_names():
+    elif given not in bundled_robot_names():
         names = ", ".join(bundled_robot_names())
-        raise invalid("robot", f"unknown robot {body.robot!r}; bundled robots: {names}", body.robot)
+        raise invalid("robot", f"unknown robot {given!r}; bundled robots: {names}", given)
     else:
-        robot_name = robot = body.robot
-    try:
-        spec = RunSpec(
-            robot=robot,
-            optimizer=body.optimizer,
-            population=body.population,
-            generations=body.generations,
-            time_s=body.time_s,
-            seed=body.seed,
-            engine=body.engine,
-        )
-        if body.bounds is not None:
-            overrides = body.bounds.model_dump(exclude_none=True)
-            spec = dataclasses.replace(spec, bounds=spec.resolved_bounds.replace(**overrides))
-    except EvolveError as error:
-        where = error.field or "body"
-        if where.endswith(("_deg", "_hz")):
-            where = f"bounds.{where}"
-        raise invalid(where, error.problem) from None
+        robot_name = robot = str(given)
+    spec = _run_spec(fields, robot)
+    _check_budget(spec, service.settings)
     spec_data = spec.to_dict()
     if robot_yaml is not None:
         spec_data["robot"] = robot_name  # the server-side path is chosen again at run time
@@ -406,10 +463,12 @@ def _api_router() -> APIRouter:
     @router.get("/health", response_model=Health)
     def health(service: Context) -> Health:
         """Liveness plus the run counts by status."""
+        executor_up = service.executor.available()
         return Health(
-            status="ok",
+            status="ok" if executor_up else "degraded",
             database=service.backend,
             executor=service.settings.executor,
+            executor_up=executor_up,
             workers=service.executor.workers,
             max_runs=service.settings.max_runs,
             active_runs=len(service.scheduler.active_run_ids()),
@@ -432,11 +491,11 @@ def _api_router() -> APIRouter:
             "requestBody": {
                 "required": True,
                 "content": {
-                    "application/json": {"schema": {"$ref": "#/components/schemas/RunRequest"}},
+                    "application/json": {"schema": {"$ref": "#/components/schemas/RunSpec"}},
                     "multipart/form-data": {
                         "schema": {
                             "type": "object",
-                            "description": "the RunRequest fields as form fields "
+                            "description": "the RunSpec fields as form fields "
                             "(bounds as JSON) plus an uploaded robot file (YAML or XML)",
                             "properties": {"robot_file": {"type": "string", "format": "binary"}},
                         }
@@ -446,9 +505,8 @@ def _api_router() -> APIRouter:
         },
     )
     async def create_run(request: Request, service: Context) -> RunSummary:
-        """Queue a run: JSON :class:`RunRequest`, or a form with an uploaded ``robot_file``."""
+        """Queue a run: a JSON :class:`RunSpec`, or its fields as a form with a ``robot_file``."""
         body, upload, filename = await _read_request(request, service.settings)
-        _check_budget(body, service.settings)
         run = await run_in_threadpool(_create, body, upload, filename, service)
         service.scheduler.wake()
         return summary(run)
@@ -521,16 +579,21 @@ def _api_router() -> APIRouter:
         """
         after = int(last_event_id) if last_event_id and last_event_id.isdigit() else 0
         while True:
-            rows = await run_in_threadpool(service.store.history, run.id, after=after)
-            for row in rows:
-                yield ServerSentEvent(
-                    event="generation", id=str(row.generation), data=row.as_dict()
-                )
-                after = row.generation
-            current = await run_in_threadpool(service.store.get_run, run.id)
-            if current is None or (current.status in FINAL_STATUSES and not rows):
-                final = summary(current) if current is not None else None
-                yield ServerSentEvent(event="end", data=final.model_dump() if final else None)
+            current = await service.watch.run(run.id)
+            if current is None:
+                yield ServerSentEvent(event="end", data=None)
+                return
+            final = current.status in FINAL_STATUSES
+            if current.generation > after or final:
+                # A final record means every generation is committed: this read gets the rest.
+                rows = await run_in_threadpool(service.store.history, run.id, after=after)
+                for row in rows:
+                    yield ServerSentEvent(
+                        event="generation", id=str(row.generation), data=row.as_dict()
+                    )
+                    after = row.generation
+            if final:
+                yield ServerSentEvent(event="end", data=summary(current).model_dump())
                 return
             await asyncio.sleep(service.settings.events_poll_s)
 
