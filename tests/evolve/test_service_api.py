@@ -284,4 +284,6 @@ def test_best_gait_rows_give_module_ids_as_integers(client: TestClient) -> None:
     assert rows == [[31466, 40.5, -10.0, 0.0], [83523, 30.0, 0.0, 90.0]]
     assert all(type(row[0]) is int for row in rows)
     schema = client.get("/openapi.json").json()["components"]["schemas"]["BestOut"]
-    assert schema["properties"]["rows"]["items"]["prefixItems"][0]["type"] == "integer"
+    # A module ID (integer) or, in a role-keyed run, a role ID (string): never a number.
+    key = schema["properties"]["rows"]["items"]["prefixItems"][0]
+    assert [t["type"] for t in key["anyOf"]] == ["integer", "string"]
