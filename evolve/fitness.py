@@ -16,15 +16,17 @@ from typing import TYPE_CHECKING, Any
 from hormodular.errors import HormodularError
 
 if TYPE_CHECKING:
+    from hormodular.cad import Servo
     from hormodular.controller import GaitTable
     from hormodular.controller.role_table import RoleGaitTable
     from hormodular.robots import Robot
     from hormodular.sim import Episode
+    from hormodular.sim.episode import EngineName
 
 log = logging.getLogger("hormodular.evolve")
 
 #: Simulator engines an evolution may use.
-ENGINES: tuple[str, ...] = ("bullet", "planar", "mujoco")
+ENGINES: tuple[EngineName, ...] = ("bullet", "planar", "mujoco")
 #: The servo of a run that names none (the thesis' Futaba S3003).
 DEFAULT_SERVO = "futaba3003s"
 
@@ -44,14 +46,14 @@ class EvaluationTask:
     rows: tuple[tuple[int | str, float, float, float], ...]
     frequency_hz: float
     time_s: float
-    engine: str
+    engine: EngineName
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
     signature: str | None = None
 
 
 @functools.lru_cache(maxsize=16)
-def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> object:
+def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> Servo:
     """The ``hormodular.cad.Servo`` of a run: a built-in name or a servo file, and its board.
 
     ``pcb`` (a built-in board name or a board file) replaces the servo's ``default_pcb``,
@@ -80,7 +82,7 @@ def simulate_individual(
     gait_table: GaitTable | RoleGaitTable,
     frequency_hz: float,
     time_s: float,
-    engine: str,
+    engine: EngineName,
     *,
     record_fps: float | None = None,
     servo: str = DEFAULT_SERVO,
@@ -129,7 +131,7 @@ def evaluate_individual(
     gait_table: GaitTable,
     frequency_hz: float,
     time_s: float,
-    engine: str,
+    engine: EngineName,
     *,
     servo: str = DEFAULT_SERVO,
     pcb: str | None = None,
@@ -147,7 +149,7 @@ def evaluate_individual(
     return _scored(episode, robot, frequency_hz)
 
 
-def _scored(episode: Episode, robot: object, frequency_hz: float) -> float:
+def _scored(episode: Episode, robot: str | Robot, frequency_hz: float) -> float:
     """The episode's speed in cm/s, or ``nan`` (logged) when its simulation failed."""
     speed = float(episode.speed_cm_s)
     if episode.failed or not math.isfinite(speed):

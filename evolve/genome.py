@@ -39,6 +39,7 @@ from hormodular.evolve.errors import EvolveError
 
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
+    from hormodular.controller.network import ProtocolName
     from hormodular.controller.role_table import RoleGaitTable
     from hormodular.robots import Robot
 
@@ -152,7 +153,7 @@ class GaitGenome:
         robot: Robot,
         bounds: GaitBounds | None = None,
         *,
-        protocol: str = "thesis",
+        protocol: ProtocolName = "thesis",
         key: str = "id",
     ) -> GaitGenome:
         """Genome of ``robot`` keyed by the final IDs its modules discover (``protocol``).
@@ -196,7 +197,8 @@ class GaitGenome:
             raise EvolveError(f"expected {self.dim} genes, got {values.size}", field="genome")
         if not np.all(np.isfinite(values)):
             raise EvolveError("genes must be finite", field="genome")
-        return np.clip(values, -1.0, 1.0)
+        clipped: np.ndarray = np.clip(values, -1.0, 1.0)
+        return clipped
 
     def decode_parameters(
         self, genes: Sequence[float] | np.ndarray
@@ -227,7 +229,7 @@ class GaitGenome:
             raise EvolveError("a role-keyed genome decodes into a role table", field="key")
         rows, frequency = self.decode_parameters(genes)
         entries = {
-            row.module_id: GaitParameters(
+            int(row.module_id): GaitParameters(
                 amplitude_deg=row.amplitude_deg, offset_deg=row.offset_deg, phase_deg=row.phase_deg
             )
             for row in rows
@@ -284,7 +286,7 @@ class GaitGenome:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict (JSON): module IDs (or role IDs with the key and signature) and bounds."""
-        data = {
+        data: dict[str, Any] = {
             "module_ids": self.module_ids,
             "bounds": self.bounds.to_dict(),
             "configuration_id": self.configuration_id,

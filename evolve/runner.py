@@ -132,7 +132,7 @@ class RunSpec(InputModel):
             from hormodular.cad import layout_for, load_pcb
 
             servo = load_run_servo(self.servo, self.pcb)
-            layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
+            layout_for(servo, load_pcb(servo.default_pcb))
         self.resolved_bounds  # noqa: B018 - refuses overrides that make no GaitBounds
         return self
 
@@ -210,7 +210,7 @@ class BestIndividual:
     seed: int
     generation: int
     configuration_id: int | None = None
-    rows: list[list[float]] = field(default_factory=list)
+    rows: list[list[int | str | float]] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         """``best.json`` content."""

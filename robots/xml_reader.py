@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 from lxml import etree
 from pydantic import AfterValidator, Field
@@ -79,25 +79,25 @@ def _fields(element: etree._Element, tags: tuple[str, ...]) -> dict[str, str]:
     return {tag: value for tag in tags if (value := _text(element.find(tag))) is not None}
 
 
-def _connections(element: etree._Element, *, source: str, where: str) -> dict[str, dict]:
-    connections: dict[str, dict] = {}
+def _connections(element: etree._Element, *, source: str, where: str) -> dict[str, dict[str, str]]:
+    connections: dict[str, dict[str, str]] = {}
     for child in element.iterchildren(tag=etree.Element):
         name = str(child.tag).lower()
         if name in connections:
             raise RobotFileError(
                 f"connector {name} written twice", source=source, field=f"{where}.Connections"
             )
-        connections[name] = {key: value.strip() for key, value in child.attrib.items()}
+        connections[name] = {str(key): str(value).strip() for key, value in child.attrib.items()}
     return connections
 
 
-def _document(root: etree._Element, *, source: str) -> dict:
+def _document(root: etree._Element, *, source: str) -> dict[str, Any]:
     """The plain data of ``<ModularRobot>``, shaped as :class:`XmlRobot` (text values)."""
     modules = []
     for position, element in enumerate(root.iterchildren(tag="Module")):
         joint = _text(element.find("Joint"))
         where = f"Module {joint if joint is not None else f'#{position + 1}'}"
-        module: dict = {} if joint is None else {"Joint": joint}
+        module: dict[str, Any] = {} if joint is None else {"Joint": joint}
         orientation = element.find("Orientation")
         if orientation is not None:
             module["Orientation"] = _fields(orientation, ("Roll", "Pitch", "Yaw"))

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -26,6 +27,9 @@ from scipy.spatial.transform import Rotation
 from hormodular.sim.bullet import SimulatedRobot
 from hormodular.sim.errors import SimError
 from hormodular.sim.mujoco_engine import MujocoRobot
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
 
 #: Rigid body of a module the IMU sits on.
 IMU_HALVES = ("lower", "upper")
@@ -45,7 +49,7 @@ def orientation_from_rotation(rotation: np.ndarray) -> tuple[float, float, float
         yaw, pitch, roll = Rotation.from_matrix(np.asarray(rotation, float)).as_euler(
             "XYZ", degrees=True
         )
-    return tuple(_wrapped(a) for a in (roll, pitch, yaw))  # type: ignore[return-value]
+    return _wrapped(roll), _wrapped(pitch), _wrapped(yaw)
 
 
 def _wrapped(angle_deg: float) -> float:
@@ -121,14 +125,14 @@ class ImuReadings:
 
     def __init__(
         self,
-        robot: object,
+        robot: Robot,
         *,
         imu_noise_deg: float = 0.0,
         imu_seed: int | None = 0,
         imu_half: str = "lower",
-        **options: object,
+        **options: Any,
     ):
-        super().__init__(robot, **options)  # type: ignore[call-arg]
+        super().__init__(robot, **options)  # type: ignore[call-arg]  # the engine's, by the MRO
         self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)  # type: ignore[arg-type]
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:
@@ -148,19 +152,21 @@ class ImuMujocoRobot(ImuReadings, MujocoRobot):
     a simulated IMU (arguments of ``MujocoRobot`` plus those of :class:`ImuReadings`)."""
 
 
-def imu_robot(robot: object, *, engine: str = "bullet", **options: object) -> ImuReadings:
+def imu_robot(
+    robot: Robot, *, engine: str = "bullet", **options: Any
+) -> ImuSimulatedRobot | ImuMujocoRobot:
     """A robot with a simulated IMU on ``engine`` (``"bullet"`` or ``"mujoco"``).
 
     Raises:
         SimError: another engine (the planar one has no 3-D orientation).
     """
-    classes = {"bullet": ImuSimulatedRobot, "mujoco": ImuMujocoRobot}
-    if engine not in classes:
-        raise SimError(
-            f"the simulated IMU needs the bullet or mujoco engine, not {engine!r}",
-            field="engine",
-        )
-    return classes[engine](robot, **options)
+    if engine == "bullet":
+        return ImuSimulatedRobot(robot, **options)
+    if engine == "mujoco":
+        return ImuMujocoRobot(robot, **options)
+    raise SimError(
+        f"the simulated IMU needs the bullet or mujoco engine, not {engine!r}", field="engine"
+    )
 
 
 def max_angle_error_deg(

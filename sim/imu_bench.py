@@ -12,6 +12,7 @@ import argparse
 import json
 import logging
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from hormodular.controller import (
     FrequencyTable,
@@ -24,6 +25,10 @@ from hormodular.controller.role_table import bundled_role_library
 from hormodular.errors import HormodularError
 from hormodular.robots import load_robot
 from hormodular.sim.imu import ImuSimulatedRobot, SimulatedIMU
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.robots import Robot
 
 THESIS_ROBOTS = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 
@@ -45,9 +50,9 @@ def discovery_success(
     *,
     seeds: int = 20,
     robots: Sequence[str] = THESIS_ROBOTS,
-) -> dict[str, dict[str, int]]:
+) -> dict[ProtocolName, dict[str, int]]:
     """``{protocol: {noise: runs with the exact IDs}}`` over ``seeds`` seeds per robot."""
-    counts: dict[str, dict[str, int]] = {"thesis": {}, "general": {}}
+    counts: dict[ProtocolName, dict[str, int]] = {"thesis": {}, "general": {}}
     for name in robots:
         robot = load_robot(name)
         sim = ImuSimulatedRobot(robot)
@@ -63,14 +68,16 @@ def discovery_success(
     return counts
 
 
-def _same_ids(robot: object, readings: list[tuple[float, float, float]], protocol: str) -> bool:
+def _same_ids(
+    robot: Robot, readings: list[tuple[float, float, float]], protocol: ProtocolName
+) -> bool:
     tables = bundled_role_library() if protocol == "general" else bundled_gait_tables()
-    reference = discover(robot, protocol=protocol)  # type: ignore[arg-type]
+    reference = discover(robot, protocol=protocol)
     try:
         run = ModularRobot(
-            robot,  # type: ignore[arg-type]
+            robot,
             _Readings(readings),
-            tables,  # type: ignore[arg-type]
+            tables,
             FrequencyTable({0: 1.0}),
             protocol=protocol,
             use_imu=True,

@@ -33,6 +33,7 @@ import logging
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -43,6 +44,12 @@ from hormodular.sim.imu import ImuMujocoRobot, ImuSimulatedRobot
 from hormodular.sim.recorder import xy_distance
 from hormodular.sim.scenario import Scenario, link_text
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.sim.geometry import ServoChoice
+
 
 log = logging.getLogger("hormodular.sim")
 
@@ -103,12 +110,12 @@ class ReconfigurableRobot(ImuSimulatedRobot):
         **options: as :class:`~hormodular.sim.imu.ImuSimulatedRobot`.
     """
 
-    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: object):
+    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: Any):
         self._initial_ghosts = frozenset(int(g) for g in ghosts)
         self._ghosts: frozenset[int] = frozenset()
         # Ghosting changes one module's halves: they must be links of their own.
         settings = options.pop("settings", None) or SimSettings()
-        options["settings"] = replace(settings, merge_fixed_links=False)  # type: ignore[arg-type]
+        options["settings"] = replace(settings, merge_fixed_links=False)
         super().__init__(robot, **options)
 
     def _load(self) -> None:
@@ -167,12 +174,12 @@ class MujocoReconfigurableRobot(ImuMujocoRobot):
         **options: as :class:`~hormodular.sim.imu.ImuMujocoRobot`.
     """
 
-    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: object):
+    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: Any):
         self._initial_ghosts = frozenset(int(g) for g in ghosts)
         self._ghosts: frozenset[int] = frozenset()
         self._original: tuple[np.ndarray, ...] | None = None
         settings = options.pop("settings", None) or SimSettings()
-        options["settings"] = replace(settings, merge_fixed_links=False)  # type: ignore[arg-type]
+        options["settings"] = replace(settings, merge_fixed_links=False)
         super().__init__(robot, **options)
 
     @property
@@ -229,20 +236,20 @@ class MujocoReconfigurableRobot(ImuMujocoRobot):
 
 
 def reconfigurable_robot(
-    robot: Robot, *, engine: str = "bullet", ghosts: Iterable[int] = (), **options: object
+    robot: Robot, *, engine: str = "bullet", ghosts: Iterable[int] = (), **options: Any
 ) -> ReconfigurableRobot | MujocoReconfigurableRobot:
     """The full robot of a scenario on ``engine`` (``"bullet"`` or ``"mujoco"``).
 
     Raises:
         SimError: another engine.
     """
-    classes = {"bullet": ReconfigurableRobot, "mujoco": MujocoReconfigurableRobot}
-    if engine not in classes:
-        raise SimError(
-            f"live reconfiguration needs the bullet or mujoco engine, not {engine!r}",
-            field="engine",
-        )
-    return classes[engine](robot, ghosts=ghosts, **options)  # type: ignore[arg-type]
+    if engine == "bullet":
+        return ReconfigurableRobot(robot, ghosts=ghosts, **options)
+    if engine == "mujoco":
+        return MujocoReconfigurableRobot(robot, ghosts=ghosts, **options)
+    raise SimError(
+        f"live reconfiguration needs the bullet or mujoco engine, not {engine!r}", field="engine"
+    )
 
 
 @dataclass(frozen=True)
@@ -313,7 +320,7 @@ class ScenarioRun:
     """The outcome of :func:`run_scenario`."""
 
     scenario: str
-    protocol: str
+    protocol: ProtocolName
     sim_time_s: float
     wall_s: float
     phases: list[PhaseReport]
@@ -322,7 +329,7 @@ class ScenarioRun:
     failed: bool = False
     engine: str = "bullet"
 
-    def to_json(self) -> dict[str, object]:
+    def to_json(self) -> dict[str, Any]:
         """JSON-able summary (NaN becomes None)."""
 
         def clean(value: object) -> object:
@@ -351,11 +358,11 @@ class ScenarioRun:
 def run_scenario(
     scenario: Scenario,
     *,
-    protocol: str | None = None,
+    protocol: ProtocolName | None = None,
     imu_noise_deg: float | None = None,
     seed: int = 0,
     settings: SimSettings | None = None,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     time_s: float | None = None,
     engine: str = "bullet",
 ) -> ScenarioRun:
@@ -403,14 +410,14 @@ def run_scenario(
     )
     try:
         if protocol == "general":
-            tables: object = bundled_role_library()
+            tables: GaitTables = bundled_role_library()
             frequencies = FrequencyTable({})
         else:
             tables, frequencies = bundled_gait_tables(), bundled_frequency_table()
         controller = ModularRobot(
             robot,
             sim,
-            tables,  # type: ignore[arg-type]
+            tables,
             frequencies,
             protocol=protocol,
             lifetime_periods=scenario.lifetime_periods,

@@ -13,19 +13,25 @@ import hashlib
 import math
 import warnings
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from hormodular.fileio import write_bytes_atomic, write_text_atomic
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
-from hormodular.sim.geometry import HALVES, ModuleGeometry
+from hormodular.sim.geometry import HALVES, ModuleGeometry, stl_data
 from hormodular.sim.inertia import combine
+
+if TYPE_CHECKING:
+    from hormodular.robots import Robot
+    from hormodular.sim.geometry import PcbChoice, ServoChoice
 
 _COLOURS = {"lower": "0.15 0.15 0.15 1", "upper": "1.0 0.4 0.0 1"}
 MESH_FOLDER = "meshes"
-_MESH_FILES: dict[int, tuple[ModuleGeometry, dict[str, object]]] = {}
+_MESH_FILES: dict[int, tuple[ModuleGeometry, dict[str, Any]]] = {}
 
 
 def link_name(body: BodyKey) -> str:
@@ -37,7 +43,7 @@ def link_name(body: BodyKey) -> str:
 COLLISION_MODES = ("pieces", "hull")
 
 
-def mesh_files(geometry: ModuleGeometry) -> dict[str, object]:
+def mesh_files(geometry: ModuleGeometry) -> dict[str, Any]:
     """Relative mesh path -> ``trimesh.Trimesh`` for one module type.
 
     Per half: the print mesh (visual), the CAD's convex collision pieces, and their
@@ -52,7 +58,7 @@ def mesh_files(geometry: ModuleGeometry) -> dict[str, object]:
     cached = _MESH_FILES.get(id(geometry))
     if cached is not None and cached[0] is geometry:
         return cached[1]
-    files: dict[str, object] = {}
+    files: dict[str, Any] = {}
     for half in HALVES:
         part = geometry.half(half)
         files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}.stl"] = part.visual
@@ -60,7 +66,9 @@ def mesh_files(geometry: ModuleGeometry) -> dict[str, object]:
             files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}_collision_{k}.stl"] = inset_convex(
                 piece
             )
-        hull = inset_convex(trimesh.util.concatenate(list(part.collision)).convex_hull)
+        merged = trimesh.util.concatenate(list(part.collision))
+        assert isinstance(merged, trimesh.Trimesh)  # meshes concatenate to a mesh
+        hull = inset_convex(merged.convex_hull)
         files[f"{MESH_FOLDER}/{geometry.servo_name}_{half}_hull.stl"] = hull
     _MESH_FILES[id(geometry)] = (geometry, files)
     return files
@@ -70,7 +78,7 @@ def write_meshes(geometry: ModuleGeometry, out_dir: Path) -> list[Path]:
     """Write the module meshes below ``out_dir`` unless identical files are there."""
     written = []
     for relative, mesh in mesh_files(geometry).items():
-        data = mesh.export(file_type="stl")  # type: ignore[attr-defined]
+        data = stl_data(mesh)
         target = out_dir / relative
         if not target.exists() or _digest(target.read_bytes()) != _digest(data):
             write_bytes_atomic(target, data)
@@ -151,7 +159,7 @@ def _add_link(
     root: ET.Element,
     assembly: Assembly,
     members: list[BodyKey],
-    files: dict[str, object],
+    files: dict[str, Any],
     mode: str,
 ) -> None:
     """One URDF link made of ``members`` (bolted together), framed at the first one."""
@@ -204,7 +212,9 @@ def write_urdf(assembly: Assembly, out_dir: Path) -> Path:
     return write_text_atomic(out_dir / f"{assembly.name}.urdf", urdf_text(assembly))
 
 
-def build_urdf(robot: object, servo: object, out_dir: Path, *, pcb: object | None = None) -> Path:
+def build_urdf(
+    robot: Robot, servo: ServoChoice, out_dir: Path, *, pcb: PcbChoice | None = None
+) -> Path:
     """Build the URDF of ``robot`` made of REPY modules around ``servo`` into ``out_dir``.
 
     Args:
@@ -237,7 +247,7 @@ def num_text(value: float) -> str:
     return f"{float(value):.9g}"
 
 
-def vector_text(values: object) -> str:
+def vector_text(values: Sequence[float] | np.ndarray) -> str:
     """A vector as space-separated numbers (never ``-0``)."""
     return " ".join(num_text(v + 0.0) for v in np.asarray(values, float).tolist())
 

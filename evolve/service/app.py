@@ -16,7 +16,7 @@ from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 import platformdirs
 from fastapi import APIRouter, Depends, FastAPI, Header, HTTPException, Request
@@ -41,6 +41,7 @@ from hormodular.evolve.service.schemas import (
     Health,
     ReplayOut,
     RunDetail,
+    RunStatus,
     RunSummary,
     RunTimings,
 )
@@ -214,7 +215,7 @@ def create_app(
             components["RunSpec"] = request
         return schema
 
-    app.openapi = openapi  # type: ignore[method-assign]
+    app.openapi = openapi  # type: ignore[method-assign]  # FastAPI's documented override
 
     @app.get("/", include_in_schema=False)
     def dashboard() -> FileResponse:
@@ -284,7 +285,7 @@ def summary(run: RunRecord) -> RunSummary:
     """The list view of a run."""
     return RunSummary(
         id=run.id,
-        status=run.status,  # type: ignore[arg-type]
+        status=cast("RunStatus", run.status),  # pydantic checks the value
         robot=run.robot_name,
         optimizer=str(run.spec.get("optimizer")),
         population=int(run.spec.get("population", 0)),
