@@ -93,6 +93,8 @@ class RunSpec(InputModel):
             resumed run finds it).
         pcb: the modules' board, a built-in name or a board file; ``None`` = the servo's
             ``default_pcb``.
+        genome_key: ``"id"`` (thesis: one row per distinct final module ID) or ``"role"``
+            (one row per general-protocol role ID: every position its own parameters).
 
     Raises:
         EvolveError: naming the field at fault (``population``, ``time_s``, ``robot``...).
@@ -111,6 +113,7 @@ class RunSpec(InputModel):
     cmaes_sigma0: Annotated[Number, Field(gt=0), FromText] = 0.5
     servo: Text = DEFAULT_SERVO
     pcb: Text | None = None
+    genome_key: Literal["id", "role"] = "id"
 
     def __init__(self, **data: Any) -> None:
         try:
@@ -197,7 +200,7 @@ class BestIndividual:
     """The fastest individual of a run so far.
 
     ``genome`` are the raw genes, ``gait_table`` the controller's gait-table text (keyed by final
-    module ID), ``generation`` where it was found.
+    module ID; for a role-keyed run the role-table text), ``generation`` where it was found.
     """
 
     speed_cm_s: float
@@ -207,7 +210,7 @@ class BestIndividual:
     seed: int
     generation: int
     configuration_id: int | None = None
-    rows: list[list[float]] = field(default_factory=list)
+    rows: list[list[int | str | float]] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         """``best.json`` content."""
@@ -241,6 +244,7 @@ def make_task(genome: GaitGenome, genes: np.ndarray, spec: RunSpec) -> Evaluatio
         engine=spec.engine,
         servo=spec.servo,
         pcb=spec.pcb,
+        signature=genome.signature,
     )
 
 
@@ -264,7 +268,9 @@ class Evolution:
         self.spec = spec
         self.evaluator = evaluator
         self.fitness = fitness
-        self.genome = GaitGenome.for_robot(spec.load_robot(), spec.resolved_bounds)
+        self.genome = GaitGenome.for_robot(
+            spec.load_robot(), spec.resolved_bounds, key=spec.genome_key
+        )
         self.optimizer: Optimizer = make_optimizer(
             spec.optimizer,
             self.genome.dim,
@@ -349,12 +355,17 @@ class Evolution:
                 on_generation(record)
 
     def _best_of(self, genes: np.ndarray, speed: float) -> BestIndividual:
-        table, frequency = self.genome.decode(genes)
-        rows, _ = self.genome.decode_parameters(genes)
+        rows, frequency = self.genome.decode_parameters(genes)
+        if self.genome.key == "role":
+            table = self.genome.decode_role_table(genes)
+            table.robot = self.spec.load_robot().name
+            text = table.to_text()
+        else:
+            text = self.genome.decode(genes)[0].to_text()
         return BestIndividual(
             speed_cm_s=speed,
             genome=[float(g) for g in genes],
-            gait_table=table.to_text(),
+            gait_table=text,
             frequency_hz=frequency,
             seed=self.spec.seed,
             generation=self.generation,

@@ -37,7 +37,8 @@ def hormone_tables(
     """``(gait tables, frequency table)`` for ``ModularRobot`` under ``protocol``.
 
     General: the bundled role tables, then ``role_tables``, then ``gait_table`` (keyed by
-    final module ID) re-keyed by role for this robot's signature, later ones winning.
+    final module ID) re-keyed by role for this robot's signature, or a ``RoleGaitTable``
+    as it is, later ones winning.
     Thesis: ``gait_table`` with ``frequency_hz`` for the configuration the robot discovers.
 
     Raises:
@@ -46,7 +47,11 @@ def hormone_tables(
             robot's IDs (general protocol, when re-keying it).
     """
     from hormodular.controller import FrequencyTable, GaitTable, discover
-    from hormodular.controller.role_table import bundled_role_library, role_table_from_gait_table
+    from hormodular.controller.role_table import (
+        RoleGaitTable,
+        bundled_role_library,
+        role_table_from_gait_table,
+    )
 
     if protocol not in PROTOCOLS:
         raise SimError(
@@ -55,7 +60,9 @@ def hormone_tables(
         )
     if protocol == "general":
         tables: dict[str, RoleGaitTable] = {**bundled_role_library(), **dict(role_tables or {})}
-        if isinstance(gait_table, GaitTable):
+        if isinstance(gait_table, RoleGaitTable):  # keyed by role already
+            tables[gait_table.signature] = gait_table
+        elif isinstance(gait_table, GaitTable):
             own = role_table_from_gait_table(robot, gait_table, frequency_hz)
             tables[own.signature] = own
         elif gait_table is not None:
@@ -105,7 +112,7 @@ def evaluate_hormone(
         role_tables: general protocol: more role tables (signature -> ``RoleGaitTable``,
             e.g. ``load_role_library(folder)`` of evolved tables), over the bundled ones.
         time_s, servo, settings, engine: as :func:`hormodular.sim.evaluate_gait`; the
-            simulated IMU needs ``engine="bullet"``.
+            simulated IMU needs ``engine="bullet"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
 
     Returns:
@@ -118,22 +125,22 @@ def evaluate_hormone(
             protocol, when re-keying ``gait_table``).
     """
     from hormodular.controller import ModularRobot
-    from hormodular.sim.imu import ImuSimulatedRobot
+    from hormodular.sim.imu import imu_robot
 
     tables, frequencies = hormone_tables(
         robot, gait_table, frequency_hz, protocol=protocol, role_tables=role_tables
     )
     _check_time(time_s)
-    if engine == "bullet":
-        sim: SimEngine = ImuSimulatedRobot(
+    if engine == "bullet" or imu_noise_deg is not None:
+        # PyBullet always has the IMU model; the controller reads it only with a noise.
+        sim: SimEngine = imu_robot(
             robot,
+            engine=engine,
             imu_noise_deg=imu_noise_deg or 0.0,
             imu_seed=imu_seed,
             servo=servo,
             settings=settings,
         )
-    elif imu_noise_deg is not None:
-        raise SimError("the simulated IMU needs the bullet engine", field="imu_noise_deg")
     else:
         sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
     outcome: dict[str, Any] = {}

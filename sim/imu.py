@@ -1,4 +1,4 @@
-"""A simulated IMU: each module's orientation measured from its PyBullet link pose.
+"""A simulated IMU: each module's orientation measured from its body pose (PyBullet or MuJoCo).
 
 The thesis' controller reads its orientation from an IMU; the robot file's angles only
 stand in for one. Here each module's reading comes from the world pose of one of its
@@ -26,6 +26,7 @@ from scipy.spatial.transform import Rotation
 
 from hormodular.sim.bullet import SimulatedRobot
 from hormodular.sim.errors import SimError
+from hormodular.sim.mujoco_engine import MujocoRobot
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -67,10 +68,12 @@ def rotation_noise(rng: np.random.Generator, noise_deg: float) -> np.ndarray:
 
 
 class SimulatedIMU:
-    """Reads every module's orientation of a :class:`SimulatedRobot` from PyBullet.
+    """Reads every module's orientation of a simulated robot from its body poses.
 
     Args:
-        sim: the simulated robot (its physics client must be open).
+        sim: the simulated robot: PyBullet's ``SimulatedRobot`` or MuJoCo's
+            ``MujocoRobot`` (anything with ``assembly`` and ``half_rotations(half)``), its
+            physics loaded.
         noise_deg: standard deviation (degrees) of each component of the rotation-vector
             error added to every reading, in the module frame; 0 = exact.
         seed: seed of the noise (``numpy.random.default_rng``); every reading draws new
@@ -83,7 +86,7 @@ class SimulatedIMU:
 
     def __init__(
         self,
-        sim: SimulatedRobot,
+        sim: SimulatedRobot | MujocoRobot,
         *,
         noise_deg: float = 0.0,
         seed: int | None = 0,
@@ -98,30 +101,11 @@ class SimulatedIMU:
         self.half = half
         self.rng = np.random.default_rng(seed)
 
-    def link_indices(self) -> list[int]:
-        """PyBullet link index of the IMU body of each module (-1 = the base)."""
-        links = body_links(self.sim)
-        return [links[(m.index, self.half)] for m in self.sim.assembly.modules]
-
     def rotations(self) -> list[np.ndarray]:
         """(3, 3) measured module-frame rotation (module frame -> world) of every module."""
-        p, cid, body = self.sim._p, self.sim.client, self.sim.body
         result = []
-        for module, link in zip(self.sim.assembly.modules, self.link_indices(), strict=True):
-            if link == -1:
-                # PyBullet reports the base's inertial frame (turned to the principal axes
-                # of its inertia); undo that local frame to get the URDF link frame.
-                position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=cid)
-                local_position, local_orientation = p.getDynamicsInfo(
-                    body, -1, physicsClientId=cid
-                )[3:5]
-                inverse = p.invertTransform(local_position, local_orientation)
-                quaternion = p.multiplyTransforms(position, orientation, *inverse)[1]
-            else:
-                quaternion = p.getLinkState(
-                    body, link, computeForwardKinematics=True, physicsClientId=cid
-                )[5]
-            link_rotation = np.asarray(p.getMatrixFromQuaternion(quaternion), float).reshape(3, 3)
+        bodies = self.sim.half_rotations(self.half)
+        for module, link_rotation in zip(self.sim.assembly.modules, bodies, strict=True):
             true = link_rotation @ module.rotation
             result.append(true @ rotation_noise(self.rng, self.noise_deg))
         return result
@@ -131,35 +115,12 @@ class SimulatedIMU:
         return [orientation_from_rotation(r) for r in self.rotations()]
 
 
-def body_links(sim: SimulatedRobot) -> dict[tuple[int, str], int]:
-    """``(module, "lower" | "upper")`` -> PyBullet link index of ``sim``'s body (-1 = base).
+class ImuReadings:
+    """Mixin for an engine with ``half_rotations``: ``module_orientations()`` from a
+    :class:`SimulatedIMU` (``imu_noise_deg``, ``imu_seed``, ``imu_half``).
 
-    URDF links are named ``m<i>_<half>`` after the first half they hold
-    (``sim/urdf.py``); PyBullet reports each joint's child link name, and the base is the
-    assembly's root body. In a merged model a half bolted into another's link maps to
-    that link (it moves with it).
-    """
-    from hormodular.sim.merging import rigid_groups
-
-    p, cid, body = sim._p, sim.client, sim.body
-    named = {sim.assembly.root: -1}
-    for joint in range(p.getNumJoints(body, physicsClientId=cid)):
-        name = p.getJointInfo(body, joint, physicsClientId=cid)[12].decode()
-        module, _, half = name[1:].partition("_")
-        named[(int(module), half)] = joint
-    if not sim.merged:
-        return named
-    group = rigid_groups(sim.assembly)
-    head = {group[key]: link for key, link in named.items()}
-    return {key: head[group[key]] for key in sim.assembly.bodies()}
-
-
-class ImuSimulatedRobot(SimulatedRobot):
-    """A :class:`SimulatedRobot` whose ``module_orientations()`` come from a simulated IMU.
-
-    Same arguments as :class:`SimulatedRobot`, plus ``imu_noise_deg``, ``imu_seed`` and
-    ``imu_half`` (see :class:`SimulatedIMU`). Readings are taken from the current physics
-    state each call (after :meth:`reset`: the settled rest pose).
+    Readings are taken from the current physics state each call (after ``reset``: the
+    settled rest pose).
     """
 
     def __init__(
@@ -171,12 +132,41 @@ class ImuSimulatedRobot(SimulatedRobot):
         imu_half: str = "lower",
         **options: Any,
     ):
-        super().__init__(robot, **options)
-        self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)
+        super().__init__(robot, **options)  # type: ignore[call-arg]  # the engine's, by the MRO
+        self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)  # type: ignore[arg-type]
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:
-        """Per module ``(roll, pitch, yaw)`` degrees measured from the link poses."""
+        """Per module ``(roll, pitch, yaw)`` degrees measured from the body poses."""
         return self.imu.read()
+
+
+class ImuSimulatedRobot(ImuReadings, SimulatedRobot):
+    """A PyBullet :class:`SimulatedRobot` whose orientations come from a simulated IMU.
+
+    Same arguments as :class:`SimulatedRobot`, plus those of :class:`ImuReadings`.
+    """
+
+
+class ImuMujocoRobot(ImuReadings, MujocoRobot):
+    """A :class:`~hormodular.sim.mujoco_engine.MujocoRobot` whose orientations come from
+    a simulated IMU (arguments of ``MujocoRobot`` plus those of :class:`ImuReadings`)."""
+
+
+def imu_robot(
+    robot: Robot, *, engine: str = "bullet", **options: Any
+) -> ImuSimulatedRobot | ImuMujocoRobot:
+    """A robot with a simulated IMU on ``engine`` (``"bullet"`` or ``"mujoco"``).
+
+    Raises:
+        SimError: another engine (the planar one has no 3-D orientation).
+    """
+    if engine == "bullet":
+        return ImuSimulatedRobot(robot, **options)
+    if engine == "mujoco":
+        return ImuMujocoRobot(robot, **options)
+    raise SimError(
+        f"the simulated IMU needs the bullet or mujoco engine, not {engine!r}", field="engine"
+    )
 
 
 def max_angle_error_deg(

@@ -68,14 +68,16 @@ class GenerationOut(BaseModel):
 class BestOut(BaseModel):
     """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``.
 
-    A row's module ID is an integer (as in the gait table), the parameters are numbers.
+    A row's key is the module ID, an integer (as in the gait table), or for a run with
+    ``genome_key: "role"`` the role ID, a string (``gait_table`` is then the role table);
+    the parameters are numbers.
     """
 
     speed_cm_s: float
     generation: int
     frequency_hz: float
     configuration_id: int | None
-    rows: list[tuple[int, float, float, float]]
+    rows: list[tuple[int | str, float, float, float]]
     gait_table: str
     frequency_table: str
     trajectory: list[list[float]] | None
