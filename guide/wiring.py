@@ -59,7 +59,7 @@ class Wiring:
     supplies: tuple[tuple[str, str, int], ...]  # (supply name, connector, servos it feeds)
 
 
-def _part_with_net(circuit, net: str, *, symbol: str = "Connector_Generic:"):  # type: ignore[no-untyped-def]
+def _part_with_net(circuit, net: str, *, symbol: str = "Connector_Generic:"):
     for part in circuit.parts:
         if part.symbol.startswith(symbol) and net in part.pins.values():
             return part

@@ -164,7 +164,7 @@ def _robot_arg(robot: str | os.PathLike[str], model: Any, work: Path) -> str:
     return name
 
 
-def _bom(model, robot, servo_arg, work: Path, catalog, plan) -> Any:  # type: ignore[no-untyped-def]
+def _bom(model, robot, servo_arg, work: Path, catalog, plan) -> Any:
     from hormodular.bom.render import render
     from hormodular.bom.report import bom_report
     from hormodular.fileio import write_text_atomic
@@ -198,7 +198,7 @@ def _write_gait(model: Any, work: Path) -> tuple[str, str, float]:
     return words, "gait.txt", float(frequency)
 
 
-def _pictures(model, module, servo, pcb, content, work: Path):  # type: ignore[no-untyped-def]
+def _pictures(model, module, servo, pcb, content, work: Path):
     from hormodular.guide import pictures as draw
     from hormodular.guide.page import Pictures
     from hormodular.sim.assembly import assemble

@@ -6,6 +6,10 @@ import argparse
 import json
 import logging
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hormodular.robots.model import Robot
 
 log = logging.getLogger("hormodular.robots")
 
@@ -68,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _sweep(robot, args: argparse.Namespace) -> int:
+def _sweep(robot: Robot, args: argparse.Namespace) -> int:
     """Print each joint's collision-free range (``--check ROBOT --sweep``)."""
     from hormodular.cad import load_servo
     from hormodular.sim.joint_ranges import joint_ranges

@@ -15,9 +15,14 @@ import math
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hormodular.sim.assembly import Assembly, BodyKey, assemble
 from hormodular.sim.geometry import geometry_for
+
+if TYPE_CHECKING:
+    from hormodular.cad import Pcb, Servo
+    from hormodular.robots import Robot
 
 #: The hinge range of a module (degrees).
 LIMIT_DEG = 90.0
@@ -61,7 +66,7 @@ def moving_side(assembly: Assembly, joint_name: str) -> set[BodyKey]:
 
 
 def joint_ranges(
-    robot: object, servo: object, *, pcb: object | None = None, step_deg: float = STEP_DEG
+    robot: Robot, servo: Servo | str, *, pcb: Pcb | str | None = None, step_deg: float = STEP_DEG
 ) -> list[JointRange]:
     """The collision-free range of every joint of ``robot`` built with ``servo``."""
     from hormodular.sim.bullet import scratch_body

@@ -43,7 +43,9 @@ def _hardware_cost(catalog: dict, path: Path, robot: str) -> Decimal:
         return sum((_unit(catalog, i) for i in ids), Decimal(0))
 
     model = load_robot(robot)
-    total = len(model.modules) * sum(cost(e) for e in entries if e.get("connector") is None)
+    total = len(model.modules) * sum(
+        (cost(e) for e in entries if e.get("connector") is None), Decimal(0)
+    )
     for link in model.links:
         face = link.connector if link.remote_connector == 2 else link.remote_connector
         total += sum(cost(e) for e in entries if e.get("connector") == face)

@@ -65,7 +65,7 @@ def test_a_failure_midway_leaves_the_old_guide_and_no_temporary_folder(
     out.mkdir()
     (out / "index.html").write_text("the old guide")
 
-    def failing_build(servo, pcb, folder, *, module=None):  # type: ignore[no-untyped-def]
+    def failing_build(servo, pcb, folder, *, module=None):
         Path(folder).mkdir(parents=True)
         (Path(folder) / "lower.stl").write_bytes(b"half a file")
         raise CadError("a part fails its check", source="lower")

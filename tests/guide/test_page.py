@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import pytest
 from lxml import html
 
@@ -33,8 +35,14 @@ def _content(name: str) -> tuple[GuideContent, Pictures]:
     return content, pictures
 
 
-def _section(page: str, kind: str):
-    return html.fromstring(page).xpath(f'//section[@data-kind="{kind}"]')[0]
+def _xpath(tree: html.HtmlElement, query: str) -> list[Any]:
+    found = tree.xpath(query)
+    assert isinstance(found, list)
+    return found
+
+
+def _section(page: str, kind: str) -> html.HtmlElement:
+    return _xpath(html.fromstring(page), f'//section[@data-kind="{kind}"]')[0]
 
 
 def test_eleven_modules_need_the_slave_board_over_i2c() -> None:
@@ -49,7 +57,7 @@ def test_eleven_modules_need_the_slave_board_over_i2c() -> None:
     assert "Slave board" in text and "J13" in text and "GND 5V SDA SCL" in text
     assert "I²C address 2" in text
     assert "slave.hex" in _section(page, "firmware").text_content()
-    assert len(html.fromstring(page).xpath('//section[@data-kind="connection"]')) == 10
+    assert len(_xpath(html.fromstring(page), '//section[@data-kind="connection"]')) == 10
 
 
 @pytest.mark.parametrize("name", ["MultiDof-7-tripod", "Kusanagi-8"])
@@ -67,7 +75,7 @@ def test_the_print_version_names_files_without_linking_them() -> None:
     content, pictures = _content("Test-2")
     screen = html.fromstring(render_page(content, pictures))
     printed = html.fromstring(render_page(content, pictures, for_print=True))
-    assert "parts/lower.stl" in screen.xpath("//a/@href")
-    files = [h for h in printed.xpath("//a/@href") if not h.startswith("#")]
+    assert "parts/lower.stl" in _xpath(screen, "//a/@href")
+    files = [h for h in _xpath(printed, "//a/@href") if not h.startswith("#")]
     assert files == []
-    assert "lower.stl" in printed.xpath("//span[@class='file']/text()")
+    assert "lower.stl" in _xpath(printed, "//span[@class='file']/text()")
