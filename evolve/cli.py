@@ -13,6 +13,7 @@ from typing import Any
 from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
+from hormodular.evolve.robust import STATISTICS
 from hormodular.modules import module_exists
 
 
@@ -39,6 +40,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     board = run.add_mutually_exclusive_group()
     board.add_argument("--pcb", help="built-in board (default: the servo's default_pcb)")
     board.add_argument("--pcb-file", type=Path, help="board description file")
+    run.add_argument(
+        "--robust",
+        type=argtypes.integer(minimum=0, maximum=1000),
+        default=0,
+        metavar="N",
+        help="score each individual over the same N perturbed worlds of its generation (0)",
+    )
+    run.add_argument(
+        "--robust-statistic",
+        choices=STATISTICS,
+        default="mean",
+        help="statistic of the N per-world speeds (mean)",
+    )
     _add_execution(run)
     run.set_defaults(func=_run)
 
@@ -179,6 +193,8 @@ _FLAGS = {
     "frequency_max_hz": "--frequency-max",
     "servo": "--servo",
     "pcb": "--pcb",
+    "robust": "--robust",
+    "robust_statistic": "--robust-statistic",
 }
 
 
@@ -221,6 +237,8 @@ def _spec_from_args(args: argparse.Namespace) -> Any:
         cmaes_sigma0=args.sigma0,
         servo=str(args.servo_file.resolve()) if args.servo_file else args.servo,
         pcb=str(args.pcb_file.resolve()) if args.pcb_file else args.pcb,
+        robust=args.robust,
+        robust_statistic=args.robust_statistic,
     )
 
 

@@ -114,6 +114,20 @@ class DifferentialEvolution(Optimizer):
             trials[i] = np.where(cross, mutant, self._members[i])
         return trials
 
+    def incumbents(self) -> np.ndarray | None:
+        """The members each trial must beat (from generation 2 on)."""
+        return self.members
+
+    def rescore(self, fitness: np.ndarray | list[float]) -> None:
+        """Replace the members' fitness with a fresh measurement (robust runs).
+
+        Raises:
+            EvolveError: no members yet, or the number of values does not match.
+        """
+        if self._members is None:
+            raise EvolveError("no members to re-score before the first tell()", field="fitness")
+        self._fitness = worst_if_failed(self._check_fitness(fitness))
+
     def tell(self, fitness: np.ndarray | list[float]) -> None:
         """Accept the initial population, or keep each trial that beats its parent."""
         if self._pending is None:

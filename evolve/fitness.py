@@ -17,7 +17,7 @@ from hormodular.errors import HormodularError
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
     from hormodular.robots import Robot
-    from hormodular.sim import Episode
+    from hormodular.sim import Episode, World
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -32,7 +32,8 @@ class EvaluationTask:
     """One individual to evaluate: everything a worker needs, as plain values.
 
     ``rows`` are ``(module_id, amplitude_deg, offset_deg, phase_deg)``; ``genes`` is the raw
-    genome (for fitness functions that score genes directly, e.g. analytic test functions).
+    genome (for fitness functions that score genes directly, e.g. analytic test functions);
+    ``world`` a perturbed world to simulate (robust runs), ``None`` the nominal one.
     """
 
     robot: str
@@ -43,6 +44,7 @@ class EvaluationTask:
     engine: str
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
+    world: World | None = None
 
 
 @functools.lru_cache(maxsize=16)
@@ -80,6 +82,7 @@ def simulate_individual(
     record_fps: float | None = None,
     servo: str = DEFAULT_SERVO,
     pcb: str | None = None,
+    world: World | None = None,
 ) -> Episode:
     """Simulate one open-loop episode of ``gait_table``.
 
@@ -95,6 +98,7 @@ def simulate_individual(
         engine: ``"bullet"``, ``"planar"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
         servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
+        world: a perturbed world (``hormodular.sim.World``); ``None`` = nominal.
     """
     from hormodular.sim import evaluate_gait
 
@@ -108,6 +112,7 @@ def simulate_individual(
         controller="open-loop",
         record_fps=record_fps,
         servo=load_run_servo(servo, pcb),
+        world=world,
     )
 
 
@@ -163,6 +168,7 @@ def simulate_task(task: EvaluationTask, *, record_fps: float | None = None) -> E
         record_fps=record_fps,
         servo=task.servo,
         pcb=task.pcb,
+        world=task.world,
     )
 
 

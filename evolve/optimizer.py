@@ -67,6 +67,23 @@ class Optimizer(ABC):
             EvolveError: nothing was asked, or the number of values does not match.
         """
 
+    def incumbents(self) -> np.ndarray | None:
+        """Individuals the next :meth:`tell` compares the batch against, by stored fitness.
+
+        ``(population, dim)`` or ``None`` (the default: the optimiser keeps no fitness from
+        one generation to the next). A noisy fitness measured on other worlds is not
+        comparable, so robust runs re-measure these with the batch (:meth:`rescore`).
+        """
+        return None
+
+    def rescore(self, fitness: np.ndarray | list[float]) -> None:
+        """Replace the stored fitness of :meth:`incumbents` (same order, NaN = failed).
+
+        Raises:
+            EvolveError: the optimiser has no incumbents.
+        """
+        raise EvolveError(f"{self.name} keeps no fitness to re-score", field="fitness")
+
     @abstractmethod
     def state_dict(self) -> dict[str, Any]:
         """Return the whole state as a JSON-able dict (``{"optimizer": name, ...}``)."""

@@ -16,7 +16,7 @@ import logging
 import math
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -34,6 +34,7 @@ from hormodular.evolve.fitness import (
 )
 from hormodular.evolve.genome import GaitBounds, GaitGenome, thesis_bounds
 from hormodular.evolve.optimizer import OPTIMIZERS, Optimizer, make_optimizer, optimizer_from_state
+from hormodular.evolve.robust import STATISTICS, generation_worlds, robust_fitness, worlds_seed
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -45,6 +46,8 @@ STATE_FORMAT = "hormodular-evolution"
 STATE_VERSION = 1
 
 FitnessFunction = Callable[[EvaluationTask], float]
+#: Most worlds per individual a run may ask for.
+MAX_ROBUST_WORLDS = 1000
 
 
 @dataclass(frozen=True)
@@ -66,6 +69,10 @@ class RunSpec:
             resumed run finds it).
         pcb: the modules' board, a built-in name or a board file; ``None`` = the servo's
             ``default_pcb``.
+        robust: worlds per individual (0 = the nominal world only); N > 0 scores every
+            individual by ``robust_statistic`` over the same N perturbed worlds of its
+            generation (:mod:`hormodular.evolve.robust`; engines ``bullet``/``mujoco``).
+        robust_statistic: ``"mean"``, ``"p10"`` or ``"worst"`` of the N speeds.
 
     Raises:
         EvolveError: naming the field at fault (``population``, ``time_s``, ``robot``...).
@@ -84,6 +91,8 @@ class RunSpec:
     cmaes_sigma0: float = 0.5
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
+    robust: int = 0
+    robust_statistic: str = "mean"
 
     def __post_init__(self) -> None:
         if self.optimizer not in OPTIMIZERS:
@@ -113,6 +122,7 @@ class RunSpec:
             raise EvolveError(f"must be in [0, 1], got {self.de_cr}", field="de_cr")
         if not self.cmaes_sigma0 > 0.0:
             raise EvolveError(f"must be positive, got {self.cmaes_sigma0}", field="cmaes_sigma0")
+        self._check_robust()
         if not self.robot or not str(self.robot).strip():
             raise EvolveError("no robot given", field="robot")
         self.load_robot()
@@ -123,6 +133,27 @@ class RunSpec:
 
             servo = load_run_servo(self.servo, self.pcb)
             layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
+
+    def _check_robust(self) -> None:
+        from hormodular.sim.perturb import PERTURBED_ENGINES
+
+        if int(self.robust) != self.robust or not 0 <= self.robust <= MAX_ROBUST_WORLDS:
+            raise EvolveError(
+                f"must be an integer in [0, {MAX_ROBUST_WORLDS}], got {self.robust}",
+                field="robust",
+            )
+        if self.robust_statistic not in STATISTICS:
+            raise EvolveError(
+                f"unknown statistic {self.robust_statistic!r} (choose from "
+                f"{', '.join(STATISTICS)})",
+                field="robust_statistic",
+            )
+        if self.robust and self.engine not in PERTURBED_ENGINES:
+            raise EvolveError(
+                f"engine {self.engine!r} cannot simulate perturbed worlds (choose from "
+                f"{', '.join(PERTURBED_ENGINES)})",
+                field="engine",
+            )
 
     def load_robot(self) -> Robot:
         """Load the robot; an unknown name or bad file becomes an EvolveError on ``robot``."""
@@ -169,7 +200,9 @@ class GenerationRecord:
     ``best_cm_s`` is the best speed found so far in the run (what thesis figure 7.1 plots);
     ``generation_best_cm_s``, ``mean_cm_s`` and ``worst_cm_s`` are over this generation's
     successful evaluations (``None`` if all failed); ``failed`` counts failed evaluations;
-    ``evaluations`` is the running total; ``wall_s`` the run's wall time so far (all sessions).
+    ``evaluations`` is the running total; ``wall_s`` the run's wall time so far (all sessions);
+    ``worlds_seed`` the seed of the generation's perturbed worlds in a robust run (``None``
+    in a nominal one).
     """
 
     generation: int
@@ -180,6 +213,7 @@ class GenerationRecord:
     wall_s: float
     generation_best_cm_s: float | None = None
     failed: int = 0
+    worlds_seed: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict (JSON)."""
@@ -307,7 +341,12 @@ class Evolution:
                 f"run already finished ({self.spec.generations} generations)", field="generations"
             )
         population = self.optimizer.ask()
-        speeds = np.array(self.evaluator.map(self.fitness, self.tasks(population)), dtype=float)
+        seed = None
+        if self.spec.robust:
+            seed = worlds_seed(self.spec.seed, self.generation + 1)
+            speeds = self._robust_speeds(population, seed)
+        else:
+            speeds = np.array(self.evaluator.map(self.fitness, self.tasks(population)), float)
         failed = ~np.isfinite(speeds)
         if failed.any():
             log.warning(
@@ -331,9 +370,32 @@ class Evolution:
             wall_s=round(self.wall_s, 3),
             generation_best_cm_s=_finite_or_none(float(ok.max())) if ok.size else None,
             failed=int(failed.sum()),
+            worlds_seed=seed,
         )
         self.history.append(record)
         return record
+
+    def _robust_speeds(self, population: np.ndarray, seed: int) -> np.ndarray:
+        """Robust fitness of ``population`` over the worlds of ``seed``, one batch for all.
+
+        The optimiser's incumbents (DE's members) are re-measured in the same worlds and
+        re-scored, so every comparison of the generation is between speeds of one set of
+        worlds. Tasks go out world by world, so a worker meets one world many times.
+        """
+        incumbents = self.optimizer.incumbents()
+        everyone = population if incumbents is None else np.vstack([population, incumbents])
+        worlds = generation_worlds(seed, self.spec.robust, len(self.genome.module_ids))
+        base = self.tasks(everyone)
+        tasks = [replace(task, world=world) for world in worlds for task in base]
+        per_world = np.array(self.evaluator.map(self.fitness, tasks), float).reshape(
+            len(worlds), len(base)
+        )
+        fitness = np.array(
+            [robust_fitness(column, self.spec.robust_statistic) for column in per_world.T]
+        )
+        if incumbents is not None:
+            self.optimizer.rescore(fitness[len(population) :])
+        return fitness[: len(population)]
 
     def run(self, *, on_generation: Callable[[GenerationRecord], None] | None = None) -> None:
         """Step until the budget is spent, calling ``on_generation`` after each generation."""

@@ -99,6 +99,8 @@ class RunRequest(BaseModel):
     seed: int = Field(1, ge=0, lt=2**32)
     engine: Literal["bullet", "planar", "mujoco"] = "bullet"
     bounds: BoundsIn | None = None
+    robust: int = Field(0, ge=0, le=1000, description="perturbed worlds per individual (0)")
+    robust_statistic: Literal["mean", "p10", "worst"] = "mean"
 
 
 class RunSummary(BaseModel):
@@ -422,11 +424,14 @@ def _check_budget(body: RunRequest, settings: ServiceSettings) -> None:
     for name, value, limit in limits:
         if value > limit:
             raise invalid(name, f"at most {limit} on this service", value)
-    budget = body.population * body.generations * body.time_s
+    # A robust individual costs one episode per world; DE re-measures its members too.
+    worlds = max(1, body.robust) * (2 if body.robust and body.optimizer == "de" else 1)
+    budget = body.population * body.generations * body.time_s * worlds
     if budget > settings.max_budget_s:
         raise invalid(
             "budget",
-            f"population × generations × time_s = {budget:g} simulated s exceeds this "
+            f"population × generations × time_s × episodes per individual = {budget:g} "
+            "simulated s exceeds this "
             f"service's limit of {settings.max_budget_s:g} s",
             budget,
         )
@@ -474,6 +479,8 @@ def _create(body: RunRequest, upload: bytes, service: ServiceContext) -> RunReco
             time_s=body.time_s,
             seed=body.seed,
             engine=body.engine,
+            robust=body.robust,
+            robust_statistic=body.robust_statistic,
         )
         if body.bounds is not None:
             overrides = body.bounds.model_dump(exclude_none=True)

@@ -75,11 +75,17 @@ def simulated_robot(
     world: World | None = None,
 ):
     """A new simulated robot on ``engine`` (``"bullet"``, ``"planar"`` or ``"mujoco"``) in
-    ``world`` (perturbed worlds: PyBullet only)."""
+    ``world`` (perturbed worlds: PyBullet and MuJoCo)."""
     if engine == "bullet":
         from hormodular.sim.bullet import SimulatedRobot
 
         return SimulatedRobot(
+            robot, servo=servo, settings=settings, with_visuals=with_visuals, world=world
+        )
+    if engine == "mujoco":
+        from hormodular.sim.mujoco_engine import MujocoRobot
+
+        return MujocoRobot(
             robot, servo=servo, settings=settings, with_visuals=with_visuals, world=world
         )
     if world is not None and world != World():
@@ -88,10 +94,6 @@ def simulated_robot(
         from hormodular.sim.planar import PlanarRobot
 
         return PlanarRobot(robot, servo=servo, settings=settings)
-    if engine == "mujoco":
-        from hormodular.sim.mujoco_engine import MujocoRobot
-
-        return MujocoRobot(robot, servo=servo, settings=settings, with_visuals=with_visuals)
     raise SimError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}", field="engine")
 
 
@@ -149,7 +151,7 @@ def evaluate_gait(
         record_fps: also record the episode at this rate (``Episode.recording``), for
             the 3-D viewer; any engine.
         world: simulate this perturbed world (``hormodular.sim.perturb``; PyBullet
-            only); the hormone controller then reads the (noisy) IMU orientations.
+            and MuJoCo); the hormone controller then reads the (noisy) IMU orientations.
 
     Returns:
         The :class:`Episode`; ``failed=True`` (speed NaN) when the physics exploded.

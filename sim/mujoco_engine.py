@@ -7,6 +7,14 @@ the meshes passed as assets. The same drop, settle, trajectory and distance as t
 PyBullet engine (:class:`hormodular.sim.recorder.SteppedEpisode`). Deterministic:
 ``reset()`` rebuilds the state from the compiled model.
 
+Perturbed worlds (``world=``, :class:`hormodular.sim.perturb.World`) are applied to the
+compiled model: the friction of every geom (the ground's and the robot's, MuJoCo takes
+the larger of a pair), every body's mass and inertia (then ``mj_setConst``, which
+recomputes the subtree masses the centre of mass is taken from), the actuators' force
+range (stall torque), the speed clamp (no-load speed), the deadband and
+``opt.gravity`` (floor tilt). The motor's reflected inertia (the joints' armature) is a
+property of the motor and gearbox and stays nominal.
+
 Servo: the actuator follows ``gain * (ctrl - angle)``. While every joint's error is
 within ``no-load speed / gain`` the target is ``ctrl`` and MuJoCo steps a whole stretch
 in one ``mj_step`` call (with the target fixed the error only shrinks, so the clamp
@@ -27,6 +35,7 @@ from hormodular.sim.bullet import cached_urdf
 from hormodular.sim.errors import SimError
 from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
+from hormodular.sim.perturb import World
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
 
@@ -55,6 +64,9 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         settings: physics settings (the ``mujoco_*`` fields, friction, drop, servo).
         pcb: control board (default: the CAD's choice for the servo).
         with_visuals: add the print meshes (needed only for rendering).
+        world: a perturbed world: its friction, deadband, servo limits, gravity and
+            mass scale are simulated here; latency, calibration and IMU noise are the
+            ``PerturbedInterface``'s job.
     """
 
     engine = "mujoco"
@@ -67,10 +79,14 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         settings: SimSettings | None = None,
         pcb: object | None = None,
         with_visuals: bool = False,
+        world: World | None = None,
     ):
         mujoco = import_mujoco()
         self._mj = mujoco
+        self.world = (world or World()).validated()
+        settings = self.world.applied_settings(settings or SimSettings())
         geometry = self._set_up(robot, servo, settings, pcb)
+        self.servo = self.world.applied_servo(self.servo)
         # One body per bolted group always; the pairs that skips get explicit contacts
         # unless the sweep proves they never touch (hormodular.sim.merging).
         self.merged = merging_is_exact(self.assembly, cached_urdf(self.assembly))
@@ -84,6 +100,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
             self.mjcf, mesh_assets(geometry, with_visuals=with_visuals)
         )
         self.data = mujoco.MjData(self.model)
+        self._apply_world(self.world)
         model = self.model
         joints = [
             mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"joint{i}")
@@ -112,6 +129,22 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._steps = 0
         self._renderer = None
         self.reset()
+
+    def _apply_world(self, world: World) -> None:
+        """Write the world's physical factors into the compiled model (see the module doc).
+
+        The friction needs no work: the MJCF is written with the world's settings. Nominal
+        factors leave the model untouched, so a nominal world is bit-identical to none.
+        """
+        model = self.model
+        if world.mass_scale != 1.0:
+            model.body_mass[1:] *= world.mass_scale  # body 0 is the world
+            model.body_inertia[1:] *= world.mass_scale
+            self._mj.mj_setConst(model, self.data)
+        if world.stall_torque_scale != 1.0:
+            model.actuator_forcerange[:] *= world.stall_torque_scale
+        if world.floor_tilt_deg != 0.0:
+            model.opt.gravity[:] = world.gravity_m_s2()
 
     # -------------------------------------------------------- RobotInterface
     def start(self) -> None:

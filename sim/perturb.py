@@ -34,6 +34,9 @@ from hormodular.sim.errors import SimError
 from hormodular.sim.servo_model import ServoModel
 from hormodular.sim.settings import SimSettings
 
+#: The engines that simulate perturbed worlds (``world=``).
+PERTURBED_ENGINES: tuple[str, ...] = ("bullet", "mujoco")
+
 
 @dataclass(frozen=True)
 class World:

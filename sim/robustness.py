@@ -26,7 +26,8 @@ class GaitJob:
     """One episode to run: the gait (a table, or one oscillator per module) in a world.
 
     ``robot`` and ``servo`` are names or file paths (they cross process boundaries and
-    are loaded where the episode runs, as in evolution).
+    are loaded where the episode runs, as in evolution); ``engine`` is ``"bullet"`` or
+    ``"mujoco"`` (the engines that simulate perturbed worlds).
     """
 
     robot: str
@@ -38,6 +39,7 @@ class GaitJob:
     settings: SimSettings
     time_s: float
     world: World
+    engine: str = "bullet"
 
 
 def _loaded(name: str, loader: Callable[[str], object], cache: dict[str, object]) -> object:
@@ -66,6 +68,7 @@ def run_job(job: GaitJob) -> float:
             servo=servo,
             settings=job.settings,
             world=job.world,
+            engine=job.engine,
         )
     else:
         episode = evaluate_gait(
@@ -77,6 +80,7 @@ def run_job(job: GaitJob) -> float:
             controller=job.controller,
             settings=job.settings,
             world=job.world,
+            engine=job.engine,
         )
     return float(episode.speed_cm_s)
 

@@ -32,12 +32,13 @@ def _sim_robustness(args: argparse.Namespace) -> int:
     from hormodular.sim.cli import _episode_inputs, _json_safe
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import wave_oscillators
-    from hormodular.sim.perturb import World
+    from hormodular.sim.perturb import PERTURBED_ENGINES, World
     from hormodular.sim.robustness import GaitJob, plot_report, robustness_report
 
-    if args.engine != "bullet":
+    if args.engine not in PERTURBED_ENGINES:
         raise SimError(
-            f"perturbed worlds are implemented for the bullet engine, not {args.engine!r}",
+            f"perturbed worlds are implemented for the {' and '.join(PERTURBED_ENGINES)} "
+            f"engines, not {args.engine!r}",
             field="--engine",
         )
     for name in ("samples", "workers"):
@@ -61,6 +62,7 @@ def _sim_robustness(args: argparse.Namespace) -> int:
         settings=settings,
         time_s=args.time,
         world=World(),
+        engine=args.engine,
     )
     with progress(total=None, description="robustness", json_lines=args.json) as bar:
         report = robustness_report(
@@ -72,7 +74,13 @@ def _sim_robustness(args: argparse.Namespace) -> int:
                 done=done, total=total, speed_cm_s=speed if math.isfinite(speed) else None
             ),
         )
-    report = {"robot": robot.name, "controller": args.controller, "time_s": args.time, **report}
+    report = {
+        "robot": robot.name,
+        "engine": args.engine,
+        "controller": args.controller,
+        "time_s": args.time,
+        **report,
+    }
     if args.plot is not None:
         plot_report(
             report, args.plot, title=f"{robot.name} ({args.controller}), {args.samples} worlds"
@@ -81,7 +89,8 @@ def _sim_robustness(args: argparse.Namespace) -> int:
         print(json.dumps(_json_safe(report)))
         return 0
     print(
-        f"{robot.name} ({args.controller}, {args.time:g} s, {args.samples} worlds, seed {seed}): "
+        f"{robot.name} ({args.engine}, {args.controller}, {args.time:g} s, "
+        f"{args.samples} worlds, seed {seed}): "
         f"nominal {report['nominal_cm_s']:.2f} cm/s, mean {report['mean_cm_s']:.2f}, "
         f"p10 {report['p10_cm_s']:.2f}, worst {report['worst_cm_s']:.2f}"
         + (f", {report['failed']} failed" if report["failed"] else "")
