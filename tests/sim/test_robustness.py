@@ -91,3 +91,17 @@ def test_the_hormone_controller_reads_a_noisy_imu_and_gets_its_sweep(capsys):
     assert report["samples"][0]["factors"]["imu_noise_deg"] > 0
     assert report["sensitivity"]["imu_noise_deg"]["0"] == report["nominal_cm_s"]
     assert report["nominal_cm_s"] > 0
+
+
+@pytest.mark.slow
+def test_mujoco_reports_the_same_worlds_in_its_own_physics(capsys):
+    bullet, _ = _report(capsys, [*ARGV, "--json"])
+    mujoco, _ = _report(capsys, [*ARGV, "--json", "--engine", "mujoco"])
+    assert mujoco["engine"] == "mujoco" and bullet["engine"] == "bullet"
+    assert [s["factors"] for s in mujoco["samples"]] == [s["factors"] for s in bullet["samples"]]
+    speeds = [s["speed_cm_s"] for s in mujoco["samples"]]
+    assert all(math.isfinite(v) and v > 0 for v in speeds)
+    assert speeds != [s["speed_cm_s"] for s in bullet["samples"]]
+    assert set(mujoco["sensitivity"]) == FACTORS
+    # A factor moves MuJoCo's walk: the friction sweep is not flat.
+    assert len(set(mujoco["sensitivity"]["friction"].values())) > 1
