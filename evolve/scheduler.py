@@ -473,6 +473,7 @@ class Scheduler:
                     created_at=time.time(),
                     failed=generation.failed,
                     retried=view.retried - retried_before,
+                    worlds_seed=generation.worlds_seed,
                 )
                 committed = self.store.commit_generation(
                     record.id, self.owner, row=row, state=evolution.state_dict(), best=best

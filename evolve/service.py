@@ -153,6 +153,7 @@ class GenerationOut(BaseModel):
     worst_cm_s: float | None
     wall_s: float
     failed: int
+    worlds_seed: int | None = None
 
 
 class BestOut(BaseModel):

@@ -23,6 +23,7 @@ from typing import Any
 
 import platformdirs
 from sqlalchemy import (
+    BigInteger,
     Boolean,
     Float,
     ForeignKey,
@@ -129,6 +130,7 @@ class GenerationRow:
     ``evaluations`` the running total; ``wall_s`` the run's wall time so far. ``retried``
     counts this generation's evaluations that were re-run after losing their worker or node
     (added to the run's ``retried_evaluations``; not part of the history line).
+    ``worlds_seed`` is the seed of a robust run's perturbed worlds of this generation.
     """
 
     generation: int
@@ -140,6 +142,7 @@ class GenerationRow:
     created_at: float
     failed: int = 0
     retried: int = 0
+    worlds_seed: int | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """The ``history.jsonl`` line of this generation."""
@@ -151,6 +154,7 @@ class GenerationRow:
             "worst_cm_s": self.worst_cm_s,
             "wall_s": self.wall_s,
             "failed": self.failed,
+            "worlds_seed": self.worlds_seed,
         }
 
 
@@ -296,6 +300,8 @@ class _Generation(_Base):
     wall_s: Mapped[float] = mapped_column(Float)
     created_at: Mapped[float] = mapped_column(Float)
     failed: Mapped[int] = mapped_column(Integer, default=0)
+    # 32-bit unsigned: a BIGINT in PostgreSQL. NULL in nominal runs and older databases.
+    worlds_seed: Mapped[int | None] = mapped_column(BigInteger, nullable=True)
 
 
 def _record(run: _Run) -> RunRecord:
@@ -475,6 +481,7 @@ class SqlRunStore(RunStore):
                     wall_s=row.wall_s,
                     created_at=row.created_at,
                     failed=row.failed,
+                    worlds_seed=row.worlds_seed,
                 )
                 for row in session.scalars(query)
             ]
@@ -575,6 +582,7 @@ class SqlRunStore(RunStore):
                     wall_s=row.wall_s,
                     created_at=row.created_at,
                     failed=row.failed,
+                    worlds_seed=row.worlds_seed,
                 )
             )
             payload = session.get(_Payload, run_id)

@@ -25,6 +25,8 @@ from hormodular.evolve import EvaluationTask, Evolution, EvolveError, LocalExecu
 from hormodular.evolve.robust import generation_worlds, robust_fitness, worlds_seed
 from hormodular.sim.perturb import PerturbationModel, World
 
+from .test_store import database_url, postgres_cluster  # noqa: F401 - fixtures
+
 SEEN: list[EvaluationTask] = []
 
 
@@ -184,6 +186,45 @@ def test_the_service_takes_robust_runs(tmp_path: Path) -> None:
             refused = client.post("/api/runs", json={**TINY, **change})
             assert refused.status_code == 422, (change, refused.text)
             assert field in error_fields(refused), change
+
+
+def test_the_service_store_keeps_each_generations_worlds_seed(database_url: str) -> None:  # noqa: F811
+    from hormodular.evolve.store import GenerationRow, SqlRunStore, new_owner_id
+
+    store = SqlRunStore(database_url)
+    try:
+        run = store.create_run({"robot": "MultiDof-7-tripod"}, robot_name="MultiDof-7-tripod")
+        owner = new_owner_id()
+        store.claim_next(owner, lease_s=30)
+        for generation, seed in ((1, 2**32 - 1), (2, None)):  # the largest seed; nominal
+            row = GenerationRow(
+                generation, 4 * generation, 1.0, 1.0, 1.0, 0.1, 0.0, worlds_seed=seed
+            )
+            assert store.commit_generation(run.id, owner, row=row, state={}, best=None)
+        history = [row.as_dict() for row in store.history(run.id)]
+    finally:
+        store.close()
+    assert [row["worlds_seed"] for row in history] == [2**32 - 1, None]
+
+
+def test_an_older_database_gets_the_worlds_seed_column(tmp_path: Path) -> None:
+    import sqlite3
+
+    from hormodular.evolve.store import SqlRunStore
+
+    url = f"sqlite:///{tmp_path / 'old.db'}"
+    SqlRunStore(url).close()
+    with sqlite3.connect(tmp_path / "old.db") as db:  # as a version before robust runs
+        db.execute("ALTER TABLE evolve_generations DROP COLUMN worlds_seed")
+    reopened = SqlRunStore(url)
+    try:
+        run = reopened.create_run({"robot": "Test-2"}, robot_name="Test-2")
+        assert reopened.history(run.id) == []
+    finally:
+        reopened.close()
+    with sqlite3.connect(tmp_path / "old.db") as db:
+        columns = {row[1] for row in db.execute("PRAGMA table_info(evolve_generations)")}
+    assert "worlds_seed" in columns
 
 
 # -- against the simulator ----------------------------------------------------------------
