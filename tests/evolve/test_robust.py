@@ -25,6 +25,7 @@ from hormodular.evolve import EvaluationTask, Evolution, EvolveError, LocalExecu
 from hormodular.evolve.robust import generation_worlds, robust_fitness, worlds_seed
 from hormodular.sim.perturb import PerturbationModel, World
 
+from .test_sim_runs import _hormodular, _results
 from .test_store import database_url, postgres_cluster  # noqa: F401 - fixtures
 
 SEEN: list[EvaluationTask] = []
@@ -231,30 +232,6 @@ def test_an_older_database_gets_the_worlds_seed_column(tmp_path: Path) -> None:
 ROBOT = "Test-2"
 BUDGET = ["--population", "4", "--generations", "3", "--time", "0.5", "--engine", "mujoco"]
 ROBUST = [*BUDGET, "--robust", "2"]
-
-
-def _hormodular(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hormodular.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
-
-
-def _results(run: Path) -> dict[str, object]:
-    from .test_sim_runs import RESULT_FILES
-
-    results: dict[str, object] = {}
-    for name in RESULT_FILES:
-        text = (run / name).read_text()
-        if name == "history.jsonl":
-            records = [json.loads(line) for line in text.splitlines()]
-            results[name] = [{k: v for k, v in r.items() if k != "wall_s"} for r in records]
-        else:
-            results[name] = text
-    return results
 
 
 @pytest.fixture(scope="module")
