@@ -190,7 +190,8 @@ def test_the_service_takes_robust_runs(tmp_path: Path) -> None:
 
 
 def test_the_service_store_keeps_each_generations_worlds_seed(database_url: str) -> None:  # noqa: F811
-    from hormodular.evolve.store import GenerationRow, SqlRunStore, new_owner_id
+    from hormodular.evolve.service.sqlstore import SqlRunStore
+    from hormodular.evolve.service.store import GenerationRow, new_owner_id
 
     store = SqlRunStore(database_url)
     try:
@@ -211,7 +212,7 @@ def test_the_service_store_keeps_each_generations_worlds_seed(database_url: str)
 def test_an_older_database_gets_the_worlds_seed_column(tmp_path: Path) -> None:
     import sqlite3
 
-    from hormodular.evolve.store import SqlRunStore
+    from hormodular.evolve.service.sqlstore import SqlRunStore
 
     url = f"sqlite:///{tmp_path / 'old.db'}"
     SqlRunStore(url).close()
