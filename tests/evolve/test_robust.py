@@ -26,7 +26,7 @@ from hormodular.evolve.robust import generation_worlds, robust_fitness, worlds_s
 from hormodular.sim.perturb import PerturbationModel, World
 
 from .test_sim_runs import _hormodular, _results
-from .test_store import database_url, postgres_cluster  # noqa: F401 - fixtures
+from .test_store import postgres_cluster, store  # noqa: F401 - fixtures
 
 SEEN: list[EvaluationTask] = []
 
@@ -189,23 +189,16 @@ def test_the_service_takes_robust_runs(tmp_path: Path) -> None:
             assert field in error_fields(refused), change
 
 
-def test_the_service_store_keeps_each_generations_worlds_seed(database_url: str) -> None:  # noqa: F811
-    from hormodular.evolve.service.sqlstore import SqlRunStore
+def test_the_service_store_keeps_each_generations_worlds_seed(store) -> None:  # noqa: F811
     from hormodular.evolve.service.store import GenerationRow, new_owner_id
 
-    store = SqlRunStore(database_url)
-    try:
-        run = store.create_run({"robot": "MultiDof-7-tripod"}, robot_name="MultiDof-7-tripod")
-        owner = new_owner_id()
-        store.claim_next(owner, lease_s=30)
-        for generation, seed in ((1, 2**32 - 1), (2, None)):  # the largest seed; nominal
-            row = GenerationRow(
-                generation, 4 * generation, 1.0, 1.0, 1.0, 0.1, 0.0, worlds_seed=seed
-            )
-            assert store.commit_generation(run.id, owner, row=row, state={}, best=None)
-        history = [row.as_dict() for row in store.history(run.id)]
-    finally:
-        store.close()
+    run = store.create_run({"robot": "MultiDof-7-tripod"}, robot_name="MultiDof-7-tripod")
+    owner = new_owner_id()
+    store.claim_next(owner, lease_s=30)
+    for generation, seed in ((1, 2**32 - 1), (2, None)):  # the largest seed; a nominal row
+        row = GenerationRow(generation, 4 * generation, 1.0, 1.0, 1.0, 0.1, 0.0, worlds_seed=seed)
+        assert store.commit_generation(run.id, owner, row=row, state={}, best=None)
+    history = [row.as_dict() for row in store.history(run.id)]
     assert [row["worlds_seed"] for row in history] == [2**32 - 1, None]
 
 
