@@ -6,9 +6,10 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the ``bom`` command group."""
     parser = subparsers.add_parser("bom", help="bill of materials and cost reports")
     commands = parser.add_subparsers(dest="bom_command", metavar="COMMAND", required=True)
@@ -139,7 +140,7 @@ def run_catalog(args: argparse.Namespace) -> int:
     if args.path:
         print(catalog.source)
         return 0
-    rows = [
+    rows: list[dict[str, Any]] = [
         {
             "id": item.id,
             "name": item.name,

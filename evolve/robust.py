@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal, get_args
 
 import numpy as np
 
@@ -22,7 +22,9 @@ if TYPE_CHECKING:
 #: Robust statistics of the N per-world speeds: the mean (default), the 10th percentile
 #: (linear interpolation, as ``numpy.percentile`` and ``sim robustness``' ``p10_cm_s``),
 #: the worst world.
-STATISTICS: tuple[str, ...] = ("mean", "p10", "worst")
+RobustStatistic = Literal["mean", "p10", "worst"]
+#: The names of :data:`RobustStatistic`.
+STATISTICS: tuple[str, ...] = get_args(RobustStatistic)
 #: Separates the worlds' seed stream from every other use of the run seed.
 _WORLDS_TAG = 0x574F524C  # "WORL"
 

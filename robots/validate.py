@@ -26,7 +26,7 @@ from hormodular.robots.model import (
 )
 
 
-def _quarter_turn(degrees: float) -> float:
+def quarter_turn(degrees: float) -> float:
     """A multiple of 90 degrees, normalised to [0, 360)."""
     quarter_turns = degrees / 90.0
     if abs(quarter_turns - round(quarter_turns)) > 1e-9:
@@ -53,7 +53,7 @@ _CONNECTOR_SCHEMA = {
 ModuleIndex = Annotated[Integer, Field(ge=0)]
 #: An angle in degrees, a multiple of 90, stored normalised to [0, 360).
 QuarterTurn = Annotated[
-    Number, AfterValidator(_quarter_turn), Field(description="degrees, a multiple of 90")
+    Number, AfterValidator(quarter_turn), Field(description="degrees, a multiple of 90")
 ]
 #: A connector name (case-insensitive) or number, stored as its index 0..3.
 Connector = Annotated[int, BeforeValidator(_connector), WithJsonSchema(_CONNECTOR_SCHEMA)]
@@ -124,9 +124,9 @@ def build_robot(
     partner: dict[tuple[int, int], tuple[int, int]] = {}
     written_at: dict[tuple[int, int], str] = {}
     kept: list[Link] = []
-    for raw in links:
-        module, remote, where = raw.module, raw.remote_module, raw.where
-        connector, remote_connector = raw.connector, raw.remote_connector
+    for link_raw in links:
+        module, remote, where = link_raw.module, link_raw.remote_module, link_raw.where
+        connector, remote_connector = link_raw.connector, link_raw.remote_connector
         for index, role in ((module, "module"), (remote, "remote_module")):
             if index not in specs:
                 raise RobotFileError(

@@ -11,33 +11,22 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 from lxml import etree
-from pydantic import BeforeValidator, Field
+from pydantic import AfterValidator, Field
 
-from hormodular.inputs import InputModel, parse_xml, validate
+from hormodular.inputs import FromText, InputModel, Integer, Number, parse_xml, validate
 from hormodular.robots.model import CONNECTOR_NAMES, Robot, RobotFileError, read_robot_text
-from hormodular.robots.validate import Connector, QuarterTurn, RawLink, RawModule, build_robot
+from hormodular.robots.validate import Connector, RawLink, RawModule, build_robot, quarter_turn
 
 # Global settings of the original file that are kept as metadata.
 _METADATA_TAGS = ("simulationFile", "gaitTableFolder", "frequencyTable", "serialPort")
 
 
-def _number_text(value: object) -> object:
-    """XML holds text: ``" 90 "`` is the number 90; anything else is left to the type."""
-    if isinstance(value, str):
-        try:
-            number = float(value.strip())
-        except ValueError:
-            raise ValueError(f"expected a number, got {value!r}") from None
-        return int(number) if number.is_integer() and abs(number) < 2**53 else number
-    return value
-
-
 #: A number written as element text or an attribute.
-_XmlIndex = Annotated[int, BeforeValidator(_number_text), Field(ge=0, strict=True)]
-_XmlAngle = Annotated[QuarterTurn, BeforeValidator(_number_text)]
+_XmlIndex = Annotated[Integer, Field(ge=0), FromText]
+_XmlAngle = Annotated[Number, AfterValidator(quarter_turn), FromText]
 
 
 class XmlOrientation(InputModel):
@@ -90,25 +79,25 @@ def _fields(element: etree._Element, tags: tuple[str, ...]) -> dict[str, str]:
     return {tag: value for tag in tags if (value := _text(element.find(tag))) is not None}
 
 
-def _connections(element: etree._Element, *, source: str, where: str) -> dict[str, dict]:
-    connections: dict[str, dict] = {}
+def _connections(element: etree._Element, *, source: str, where: str) -> dict[str, dict[str, str]]:
+    connections: dict[str, dict[str, str]] = {}
     for child in element.iterchildren(tag=etree.Element):
         name = str(child.tag).lower()
         if name in connections:
             raise RobotFileError(
                 f"connector {name} written twice", source=source, field=f"{where}.Connections"
             )
-        connections[name] = {key: value.strip() for key, value in child.attrib.items()}
+        connections[name] = {str(key): str(value).strip() for key, value in child.attrib.items()}
     return connections
 
 
-def _document(root: etree._Element, *, source: str) -> dict:
+def _document(root: etree._Element, *, source: str) -> dict[str, Any]:
     """The plain data of ``<ModularRobot>``, shaped as :class:`XmlRobot` (text values)."""
     modules = []
     for position, element in enumerate(root.iterchildren(tag="Module")):
         joint = _text(element.find("Joint"))
         where = f"Module {joint if joint is not None else f'#{position + 1}'}"
-        module: dict = {} if joint is None else {"Joint": joint}
+        module: dict[str, Any] = {} if joint is None else {"Joint": joint}
         orientation = element.find("Orientation")
         if orientation is not None:
             module["Orientation"] = _fields(orientation, ("Roll", "Pitch", "Yaw"))

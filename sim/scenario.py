@@ -27,12 +27,16 @@ import os
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
 from hormodular.robots import Link, Robot, RobotFileError, load_robot
 from hormodular.robots.model import connector_index
 from hormodular.sim.errors import SimError
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
 
 ACTIONS = ("attach", "detach")
 _TOP_KEYS = {
@@ -87,7 +91,7 @@ class Scenario:
     time_s: float
     detached_at_start: tuple[Link, ...]
     events: tuple[LinkEvent, ...]
-    protocol: str = "general"
+    protocol: ProtocolName = "general"
     lifetime_periods: int = 1
     imu_noise_deg: float | None = None
     source: str | None = None
@@ -164,8 +168,8 @@ def parse_scenario(text: str, *, source: str = "<text>") -> Scenario:
     except RobotFileError as error:
         raise ScenarioError(f"robot: {error.problem}", source=source, field="robot") from None
     time_s = _positive(data["time_s"], source, "time_s")
-    protocol = str(data.get("protocol", "general"))
-    if protocol not in ("general", "thesis"):
+    protocol = data.get("protocol", "general")
+    if protocol != "general" and protocol != "thesis":
         raise ScenarioError(
             f"protocol must be general or thesis, got {protocol!r}", source=source, field="protocol"
         )
@@ -203,11 +207,16 @@ def parse_scenario(text: str, *, source: str = "<text>") -> Scenario:
 
 
 def _positive(value: object, source: str, field: str, *, allow_zero: bool = False) -> float:
-    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    if not ok or value < 0 or (value == 0 and not allow_zero):  # type: ignore[operator]
+    if (
+        not isinstance(value, int | float)
+        or isinstance(value, bool)
+        or not math.isfinite(value)
+        or value < 0
+        or (value == 0 and not allow_zero)
+    ):
         bound = ">= 0" if allow_zero else "> 0"
         raise ScenarioError(f"must be a number {bound}, got {value!r}", source=source, field=field)
-    return float(value)  # type: ignore[arg-type]
+    return float(value)
 
 
 def _list(value: object, source: str, field: str) -> list[object]:

@@ -10,6 +10,7 @@ import argparse
 import ipaddress
 import logging
 import sys
+from typing import Any
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -17,7 +18,7 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
 
 
-def register_service(subparsers: argparse._SubParsersAction) -> None:
+def register_service(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``serve`` to the ``evolve`` command group's sub-parsers."""
     parser = subparsers.add_parser(
         "serve",
@@ -31,8 +32,8 @@ def register_service(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--db",
         metavar="URL",
-        help="sqlite:///PATH or postgresql://USER@HOST:PORT/DB "
-        "(default: SQLite under the user data directory)",
+        help="sqlite:///PATH, postgresql://USER@HOST:PORT/DB or memory:// (nothing is kept "
+        "after the service ends; default: SQLite under the user data directory)",
     )
     parser.add_argument("--executor", choices=("local", "ray"), default="local")
     parser.add_argument("--ray-address", metavar="ADDR", help="Ray cluster (HOST:PORT or auto)")
@@ -78,6 +79,7 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
         ServiceError: naming the option at fault.
     """
     from hormodular.evolve.service.app import ServiceError, ServiceSettings
+    from hormodular.evolve.service.memstore import MEMORY_URL
     from hormodular.evolve.service.sqlstore import default_database_url, normalise_database_url
 
     if not is_loopback(args.host) and not args.token:
@@ -96,8 +98,9 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
     if args.ray_address and args.executor != "ray":
         raise ServiceError("only meaningful with --executor ray", field="--ray-address")
     db_url = args.db or default_database_url()
-    normalise_database_url(db_url)
-    extra = {}
+    if db_url != MEMORY_URL:
+        normalise_database_url(db_url)
+    extra: dict[str, Any] = {}
     if args.max_budget is not None:
         if args.max_budget <= 0:
             raise ServiceError("must be positive", field="--max-budget")

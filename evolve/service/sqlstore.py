@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import time
-import uuid
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -19,6 +18,7 @@ import platformdirs
 from sqlalchemy import (
     BigInteger,
     Boolean,
+    DefaultClause,
     Float,
     ForeignKey,
     Integer,
@@ -34,7 +34,7 @@ from sqlalchemy import (
     update,
 )
 from sqlalchemy.engine import Engine, make_url
-from sqlalchemy.exc import ArgumentError
+from sqlalchemy.exc import ArgumentError, DBAPIError, InterfaceError, OperationalError
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column, sessionmaker
 
 from hormodular.evolve.service.store import (
@@ -47,6 +47,8 @@ from hormodular.evolve.service.store import (
     RunRecord,
     RunStore,
     StoreError,
+    StoreUnavailable,
+    new_run_id,
     owner_is_dead,
 )
 
@@ -149,7 +151,8 @@ def _add_missing_columns(engine: Engine) -> None:
                 if column.name in have:
                     continue
                 kind = column.type.compile(dialect=engine.dialect)
-                default = column.server_default.arg if column.server_default is not None else None
+                server_default = column.server_default
+                default = server_default.arg if isinstance(server_default, DefaultClause) else None
                 clause = f" NOT NULL DEFAULT {default}" if default is not None else ""
                 connection.execute(
                     text(f'ALTER TABLE {table.name} ADD COLUMN "{column.name}" {kind}{clause}')
@@ -207,6 +210,24 @@ def _sqlite_engine(url: str) -> Engine:
     return engine
 
 
+@contextmanager
+def _unavailable_as_error() -> Iterator[None]:
+    """Turn a lost or refused database connection into :class:`StoreUnavailable`.
+
+    ``OperationalError`` is what psycopg raises when the server is down or restarting (and
+    SQLite when its file stays locked); ``InterfaceError`` a connection closed under us.
+    """
+    try:
+        yield
+    except (OperationalError, InterfaceError) as error:
+        reason = str(error.orig or error).strip().splitlines()[0]
+        raise StoreUnavailable(f"the database is unavailable: {reason}", field="--db") from error
+    except DBAPIError as error:
+        if not error.connection_invalidated:
+            raise
+        raise StoreUnavailable("the database connection was lost", field="--db") from error
+
+
 class SqlRunStore(RunStore):
     """:class:`RunStore` on SQLAlchemy 2: SQLite (WAL) or PostgreSQL (psycopg 3).
 
@@ -234,12 +255,12 @@ class SqlRunStore(RunStore):
 
     @contextmanager
     def _writing(self) -> Iterator[Session]:
-        with self._write() as session, session.begin():
+        with _unavailable_as_error(), self._write() as session, session.begin():
             yield session
 
     @contextmanager
     def _reading(self) -> Iterator[Session]:
-        with self._read() as session, session.begin():
+        with _unavailable_as_error(), self._read() as session, session.begin():
             yield session
 
     def create_run(
@@ -247,7 +268,7 @@ class SqlRunStore(RunStore):
     ) -> RunRecord:
         """See :meth:`RunStore.create_run`."""
         run = _Run(
-            id=uuid.uuid4().hex[:12],
+            id=new_run_id(),
             spec=json.dumps(dict(spec)),
             robot_name=robot_name,
             status=QUEUED,

@@ -11,6 +11,7 @@ for a misspelt one.
 from __future__ import annotations
 
 import difflib
+import functools
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -23,13 +24,14 @@ from pydantic import (
     ConfigDict,
     Field,
     StringConstraints,
+    TypeAdapter,
     ValidationError,
 )
 from pydantic import Strict as _Strict
 
 from hormodular.errors import HormodularError
 
-M = TypeVar("M", bound=BaseModel)
+M = TypeVar("M")
 
 #: A finite number (an integer is accepted; a boolean, a string, NaN or infinity is not).
 Number = Annotated[float, _Strict(), AllowInfNan(False)]
@@ -52,8 +54,27 @@ def _scalar_text(value: Any) -> Any:
     return str(value)
 
 
-#: A string; an unquoted YAML number or date is taken as its text (``year: 2014``).
+#: A non-empty string; an unquoted YAML number or date is taken as its text (``year: 2014``).
 ScalarText = Annotated[str, BeforeValidator(_scalar_text), StringConstraints(min_length=1)]
+#: Like :data:`ScalarText`, but may be empty.
+FreeText = Annotated[str, BeforeValidator(_scalar_text)]
+
+
+def _number_text(value: Any) -> Any:
+    """Text that holds a number (``" 90 "``) as that number; anything else unchanged."""
+    if not isinstance(value, str):
+        return value
+    try:
+        number = float(value.strip())
+    except ValueError:
+        raise ValueError(f"expected a number, got {_short(value)}") from None
+    return int(number) if number.is_integer() and abs(number) < 2**53 else number
+
+
+#: Put last in ``Annotated[Number, Field(...), FromText]``: the number may also be written
+#: as text (XML element text, a table header, a form field). Last, so the constraints
+#: before it stay in the JSON Schema.
+FromText = BeforeValidator(_number_text)
 
 
 class InputModel(BaseModel):
@@ -131,8 +152,19 @@ def _context(error: Any, key: str) -> Any:
     return (error.get("ctx") or {}).get(key)
 
 
-def _problem(error: Any) -> str:
-    """Our wording of one pydantic error (pydantic's own for the rare others)."""
+def _is_integer_field(model: type, loc: Sequence[int | str]) -> bool:
+    """True when the field at ``loc`` holds an ``int``."""
+    parent = _model_at(model, loc[:-1]) if loc else None
+    field = _field_by_key(parent, loc[-1]) if parent is not None else None
+    return field is not None and _unwrap(field.annotation) is int
+
+
+def _problem(error: Any, *, integer: bool = False) -> str:
+    """Our wording of one pydantic error (pydantic's own for the rare others).
+
+    Args:
+        integer: the field holds an integer (a bound then reads "an integer ≥ 4").
+    """
     kind = error["type"]
     value = error.get("input")
     got = f", got {_short(value)}"
@@ -166,7 +198,9 @@ def _problem(error: Any) -> str:
         limit = _context(error, key)
         if isinstance(limit, float) and limit.is_integer():
             limit = int(limit)
-        return f"must be {phrase} {limit}{got}"
+        if limit == 0 and key in ("gt", "ge"):
+            return f"must be {'positive' if key == 'gt' else 'zero or positive'}{got}"
+        return f"must be {'an integer ' if integer else ''}{phrase} {limit}{got}"
     if kind == "too_short":
         least = _context(error, "min_length")
         return "must not be empty" if least == 1 else f"needs at least {least} entries"
@@ -182,7 +216,7 @@ def _problem(error: Any) -> str:
     return f"{error['msg'][:1].lower()}{error['msg'][1:]}{got}"
 
 
-def problems_of(exc: ValidationError, model: type[BaseModel]) -> list[tuple[str, str]]:
+def problems_of(exc: ValidationError, model: type) -> list[tuple[str, str]]:
     """``(dotted field, problem)`` of every error, unknown keys with a did-you-mean.
 
     A misspelt key (``widht_mm``) and the required field it was meant to be
@@ -211,13 +245,14 @@ def problems_of(exc: ValidationError, model: type[BaseModel]) -> list[tuple[str,
         loc = tuple(error["loc"])
         if error["type"] == "extra_forbidden" or loc in merged:
             continue
-        found.append((_dotted(loc), _problem(error)))
+        integer = _is_integer_field(model, loc)
+        found.append((_dotted(loc), _problem(error, integer=integer)))
     order = {field: index for index, field in enumerate(_dotted(tuple(e["loc"])) for e in errors)}
     return sorted(found, key=lambda item: order.get(item[0], 0))
 
 
 def raise_problems(
-    problems: Sequence[tuple[str, str]], *, source: str, error: type[HormodularError]
+    problems: Sequence[tuple[str, str]], *, source: str | None, error: type[HormodularError]
 ) -> None:
     """Raise every problem of a file at once (one field: that field); nothing when empty."""
     if not problems:
@@ -229,6 +264,11 @@ def raise_problems(
     raise error(f"{len(problems)} problems: {listed}", source=source)
 
 
+@functools.lru_cache(maxsize=64)
+def _adapter(model: Any) -> TypeAdapter[Any]:
+    return TypeAdapter(model)
+
+
 def validate(
     model: type[M],
     data: Any,
@@ -237,7 +277,8 @@ def validate(
     error: type[HormodularError],
     context: dict[str, Any] | None = None,
 ) -> M:
-    """``data`` validated as ``model``.
+    """``data`` validated as ``model`` (an :class:`InputModel`, or a dataclass whose fields
+    declare their constraints with ``Annotated``).
 
     Raises:
         error: every bad field of ``data`` at once (see :func:`problems_of`); a top level
@@ -247,7 +288,11 @@ def validate(
         what = "an empty file" if data is None else f"a {type(data).__name__}"
         raise error(f"the file must hold a mapping of fields, got {what}", source=source)
     try:
-        return model.model_validate(data, context=context)
+        if issubclass(model, BaseModel):
+            return model.model_validate(data, context=context)
+        cls: type = model  # the cache key: the class itself
+        validated: M = _adapter(cls).validate_python(data, context=context)
+        return validated
     except ValidationError as exc:
         raise_problems(problems_of(exc, model), source=source, error=error)
         raise  # unreachable: a ValidationError always has at least one error

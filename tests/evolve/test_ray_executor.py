@@ -16,19 +16,26 @@ import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
+from hormodular.bench.ports import free_port
 from hormodular.evolve.executor import LocalExecutor
 from hormodular.evolve.rayexec import RayExecutor
 from hormodular.evolve.runner import Evolution, RunSpec
 
 from .test_service_runs import ServiceProcess, finished, outcome, wait_for
-from .test_store import free_port
 
 pytestmark = pytest.mark.slow
 
-SPEC = {"robot": "MultiDof-7-tripod", "population": 6, "generations": 2, "time_s": 1.0, "seed": 8}
+SPEC: dict[str, Any] = {
+    "robot": "MultiDof-7-tripod",
+    "population": 6,
+    "generations": 2,
+    "time_s": 1.0,
+    "seed": 8,
+}
 
 
 class RayHead:

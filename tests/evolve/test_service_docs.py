@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -41,7 +42,9 @@ def test_every_documented_option_exists() -> None:
 
     parser = argparse.ArgumentParser()
     register_service(parser.add_subparsers())
-    serve = parser._subparsers._group_actions[0].choices["serve"]  # type: ignore[union-attr]
+    commands = parser._subparsers._group_actions[0]
+    assert isinstance(commands, argparse._SubParsersAction)
+    serve = commands.choices["serve"]
     known = {option for action in serve._actions for option in action.option_strings}
     documented = set(re.findall(r"`(--[a-z-]+)`", DOC.read_text()))
     assert documented - known == set()
@@ -57,14 +60,14 @@ NUMBERS |= {"best_speed_cm_s", "mean_speed_cm_s", "population", "generations"}
 REL_TOLERANCE = 1e-3
 
 
-def same_numbers(documented: object, actual: object) -> None:
+def same_numbers(documented: Any, actual: Any) -> None:
     """The values of :data:`NUMBERS` keys (in nested JSON and SSE payloads) agree."""
     if isinstance(documented, list):
-        for want, got in zip(documented, actual, strict=True):  # type: ignore[arg-type]
+        for want, got in zip(documented, actual, strict=True):
             same_numbers(want, got)
     elif isinstance(documented, dict):
         for key, want in documented.items():
-            got = actual[key]  # type: ignore[index]
+            got = actual[key]
             if key in NUMBERS and want is None:
                 assert got is None, (key, got)
             elif key in NUMBERS:
@@ -140,14 +143,18 @@ def test_the_curl_session_runs(tmp_path: Path) -> None:
 
 
 @pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="needs systemd-analyze")
-def test_the_systemd_unit_verifies(tmp_path: Path) -> None:
+def test_the_systemd_units_verify(tmp_path: Path) -> None:
     text = DOC.read_text(encoding="utf-8")
-    unit = text.split("```ini\n", 1)[1].split("```", 1)[0]
-    # The documented install prefix, pointed at this environment so ExecStart exists.
-    unit = unit.replace("/opt/hormodular/.venv", sys.prefix)
-    path = tmp_path / "hormodular-evolve.service"
-    path.write_text(unit, encoding="utf-8")
+    units = [block.split("```", 1)[0] for block in text.split("```ini\n")[1:]]
+    names = [unit.splitlines()[0].removeprefix("# /etc/systemd/system/") for unit in units]
+    assert names == ["ray-head.service", "ray-worker.service", "hormodular-evolve.service"]
+    paths = []
+    for name, unit in zip(names, units, strict=True):
+        # The documented install prefix, pointed at this environment so ExecStart exists.
+        path = tmp_path / name
+        path.write_text(unit.replace("/opt/hormodular/.venv", sys.prefix), encoding="utf-8")
+        paths.append(str(path))
     done = subprocess.run(
-        ["systemd-analyze", "verify", str(path)], capture_output=True, text=True, timeout=60
+        ["systemd-analyze", "verify", *paths], capture_output=True, text=True, timeout=60
     )
     assert done.returncode == 0, done.stdout + done.stderr

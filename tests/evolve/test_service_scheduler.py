@@ -7,9 +7,11 @@ by test_service_runs.py.
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -17,13 +19,21 @@ import pytest
 from hormodular.evolve.executor import ResilientProcessPool
 from hormodular.evolve.fitness import EvaluationTask
 from hormodular.evolve.runner import Evolution, RunSpec
+from hormodular.evolve.service.memstore import MemoryRunStore
 from hormodular.evolve.service.scheduler import (
     Scheduler,
     WithRobotFile,
     materialise_robot,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
-from hormodular.evolve.service.store import CANCELLED, DONE, QUEUED, RUNNING
+from hormodular.evolve.service.store import (
+    CANCELLED,
+    DONE,
+    QUEUED,
+    RUNNING,
+    RunStore,
+    StoreUnavailable,
+)
 
 
 def negative_sphere(task: EvaluationTask) -> float:
@@ -39,9 +49,13 @@ def module_count(task: EvaluationTask) -> int:
     return len(load_robot(task.robot).modules)
 
 
-def spec(generations: int = 3, **changes: object) -> dict:
+def spec(generations: int = 3, **changes: Any) -> dict[str, Any]:
     """A stored run request."""
-    base = {"robot": "MultiDof-7-tripod", "population": 6, "generations": generations}
+    base: dict[str, Any] = {
+        "robot": "MultiDof-7-tripod",
+        "population": 6,
+        "generations": generations,
+    }
     return RunSpec(**{**base, "time_s": 1.0, "seed": 4, **changes}).to_dict()
 
 
@@ -61,15 +75,23 @@ def pool() -> Iterator[ResilientProcessPool]:
     opened.close()
 
 
-def make_scheduler(
-    store: SqlRunStore, pool: ResilientProcessPool, tmp_path: Path, **kw
-) -> Scheduler:
+def make_scheduler(store: RunStore, pool: ResilientProcessPool, tmp_path: Path, **kw) -> Scheduler:
     """A scheduler with the analytic fitness and no trajectory replay."""
     options = {"max_runs": 1, "fitness": negative_sphere, "trajectory": None, "poll_s": 0.05}
     return Scheduler(store, pool, robots_dir=tmp_path / "robots", **{**options, **kw})
 
 
-def wait_status(store: SqlRunStore, run_id: str, statuses: set[str], timeout_s: float = 60) -> None:
+def run_to_end(store: RunStore, pool: ResilientProcessPool, tmp_path: Path, run_id: str) -> None:
+    """Run the scheduler until the run is done or failed."""
+    scheduler = make_scheduler(store, pool, tmp_path)
+    scheduler.start()
+    try:
+        wait_status(store, run_id, {DONE, "failed"})
+    finally:
+        scheduler.stop()
+
+
+def wait_status(store: RunStore, run_id: str, statuses: set[str], timeout_s: float = 60) -> None:
     """Poll until the run has one of ``statuses``."""
     deadline = time.monotonic() + timeout_s
     while store.get_run(run_id).status not in statuses:
@@ -180,12 +202,61 @@ def test_uploaded_robot_run(store: SqlRunStore, pool: ResilientProcessPool, tmp_
     data = spec(generations=2)
     data["robot"] = robot.name
     run = store.create_run(data, robot_name=robot.name, robot_file=robot_to_yaml(robot))
-    scheduler = make_scheduler(store, pool, tmp_path)
-    scheduler.start()
-    try:
-        wait_status(store, run.id, {DONE, "failed"})
-    finally:
-        scheduler.stop()
+    run_to_end(store, pool, tmp_path, run.id)
     assert store.get_run(run.id).status == DONE, store.get_run(run.id).error
     quad_ids = {83521, 83522, 83523, 83524}  # the quad's legs (reference digest)
     assert quad_ids <= {int(row[0]) for row in store.best(run.id)["rows"]}
+
+
+class FlakyStore(MemoryRunStore):
+    """A store whose database 'goes away' around generation 2's commit.
+
+    The first attempt commits and then loses the connection (the caller cannot know it
+    committed), the next two calls of the scheduler's threads fail before reaching the data
+    (the test's own polling from the main thread always gets through).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.outage = 0
+        self.lost_commit = False
+
+    def _down(self) -> None:
+        if self.outage > 0 and threading.current_thread() is not threading.main_thread():
+            self.outage -= 1
+            raise StoreUnavailable("the database is unavailable: connection refused")
+
+    def commit_generation(self, run_id, owner, *, row, state, best) -> bool:
+        self._down()
+        committed = super().commit_generation(run_id, owner, row=row, state=state, best=best)
+        if row.generation == 2 and not self.lost_commit:
+            self.lost_commit, self.outage = True, 2
+            raise StoreUnavailable("the database is unavailable: server closed the connection")
+        return committed
+
+    def get_run(self, run_id):
+        self._down()
+        return super().get_run(run_id)
+
+    def cancel_requested(self, run_ids):
+        self._down()
+        return super().cancel_requested(run_ids)
+
+
+def test_a_commit_lost_with_its_connection_is_neither_repeated_nor_dropped(
+    pool: ResilientProcessPool, tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level("INFO", logger="hormodular.evolve")
+    flaky, steady = FlakyStore(), MemoryRunStore()
+    runs = [store.create_run(spec(), robot_name="tripod") for store in (flaky, steady)]
+    for store, run in zip((flaky, steady), runs, strict=True):
+        run_to_end(store, pool, tmp_path, run.id)
+    assert flaky.lost_commit and flaky.outage == 0
+    assert flaky.get_run(runs[0].id).status == DONE
+    history = [r.as_dict() | {"wall_s": 0} for r in flaky.history(runs[0].id)]
+    assert [line["generation"] for line in history] == [1, 2, 3]
+    assert history == [r.as_dict() | {"wall_s": 0} for r in steady.history(runs[1].id)]
+    assert flaky.best(runs[0].id) == steady.best(runs[1].id)
+    # The refused retry was recognised as the lost commit: the run went straight on.
+    assert "generation 2 waits for the database" in caplog.text
+    assert "taken over" not in caplog.text and "resumes after" not in caplog.text
