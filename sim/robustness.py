@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from hormodular.controller import Oscillator
     from hormodular.controller.role_table import GaitTables
     from hormodular.robots import Robot
-    from hormodular.sim.episode import ControllerName
+    from hormodular.sim.episode import ControllerName, EngineName
 
 _T = TypeVar("_T")
 
@@ -49,7 +49,7 @@ class GaitJob:
     settings: SimSettings
     time_s: float
     world: World
-    engine: str = "bullet"
+    engine: EngineName = "bullet"
 
 
 def _loaded(name: str, loader: Callable[[str], _T], cache: dict[str, _T]) -> _T:

@@ -77,7 +77,12 @@ def test_every_individual_of_a_generation_meets_the_same_worlds(
     records = []
     told: list[np.ndarray] = []
     tell = evolution.optimizer.tell
-    evolution.optimizer.tell = lambda f: (told.append(np.array(f, float)), tell(f))[1]  # type: ignore[method-assign]
+
+    def recording_tell(fitness: np.ndarray | list[float]) -> None:
+        told.append(np.array(fitness, float))
+        tell(fitness)
+
+    evolution.optimizer.tell = recording_tell  # type: ignore[method-assign]  # spy on the optimiser
     start = 0
     for generation in (1, 2, 3):
         records.append(evolution.step_generation())
@@ -90,7 +95,7 @@ def test_every_individual_of_a_generation_meets_the_same_worlds(
         assert len(tasks) == 3 * batch
         by_genes: dict[tuple[float, ...], list[World]] = defaultdict(list)
         for task in tasks:
-            by_genes[task.genes].append(task.world)  # type: ignore[arg-type]
+            by_genes[task.genes].append(task.world)
         assert all(seen == worlds for seen in by_genes.values())
         # The fitness told is the statistic of the per-world speeds of each trial.
         trials = [task.genes for task in tasks[:batch]][:6]
@@ -117,7 +122,7 @@ def test_de_compares_trials_with_members_measured_in_the_same_worlds() -> None:
     evolution.step_generation()
     evolution.step_generation()
     worlds = generation_worlds(worlds_seed(1, 2), 2, 7)
-    fitness = evolution.optimizer.fitness  # type: ignore[attr-defined]
+    fitness = evolution.optimizer.fitness  # type: ignore[attr-defined]  # a DE attribute
     survivors = evolution.optimizer.incumbents()
     assert survivors is not None
     for row, value in zip(survivors, fitness, strict=True):
