@@ -41,6 +41,7 @@ from hormodular.cad.geometry import to_trimesh
 from hormodular.cad.module import REPYModule
 from hormodular.cad.pcb import Pcb
 from hormodular.cad.plates import Placement, Plate, pack, plate_3mf, render_plate
+from hormodular.cad.printmass import printed_mass_g
 from hormodular.cad.servo import Servo
 from hormodular.cad.slicer import (
     Profile,
@@ -51,7 +52,7 @@ from hormodular.cad.slicer import (
     model_info,
     slice_model,
 )
-from hormodular.fileio import write_bytes_atomic, write_json_atomic
+from hormodular.fileio import replace_folder, write_bytes_atomic, write_json_atomic
 
 log = logging.getLogger("hormodular.cad")
 
@@ -83,15 +84,19 @@ def robot_part_counts(robot: Any, servo: Servo) -> dict[str, int]:
 
 
 def part_meshes(module: REPYModule, names: list[str]) -> dict[str, tuple[trimesh.Trimesh, float]]:
-    """``name -> (mesh in print pose, CAD mass g)`` for ``lower`` / ``upper-<horn>``."""
+    """``name -> (mesh in print pose, CAD mass g)`` for ``lower`` / ``upper-<horn>``.
+
+    The CAD mass is :func:`hormodular.cad.printmass.printed_mass_g` of the part as
+    laid on the bed (perimeters, solid layers and infill as the profile slices them).
+    """
     meshes = {}
     for name in names:
         if name == "lower":
             solid, lower = module.lower(), True
         else:
             solid, lower = module.upper(name.removeprefix("upper-")), False
-        mesh = to_trimesh(print_pose(solid, base_at_negative_y=lower))
-        meshes[name] = (mesh, float(module.part_mass_g(solid)))
+        laid = print_pose(solid, base_at_negative_y=lower)
+        meshes[name] = (to_trimesh(laid), printed_mass_g(laid))
     return meshes
 
 
@@ -247,7 +252,7 @@ def print_plan(
         )
         write_json_atomic(work / "print.json", document)
         work.chmod(0o755)  # mkdtemp made it private; the plan is an ordinary folder
-        _replace_folder(work, target)
+        replace_folder(work, target)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
@@ -348,14 +353,3 @@ def _document(
             "plates": len(plates),
         },
     }
-
-
-def _replace_folder(work: Path, target: Path) -> None:
-    """Move the finished ``work`` folder to ``target``, replacing an older plan there."""
-    old = None
-    if target.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
-        os.replace(target, old / "plan")
-    os.replace(work, target)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
