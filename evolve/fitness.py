@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from hormodular.controller import GaitTable
     from hormodular.controller.role_table import RoleGaitTable
     from hormodular.robots import Robot
-    from hormodular.sim import Episode
+    from hormodular.sim import Episode, World
     from hormodular.sim.episode import EngineName
 
 log = logging.getLogger("hormodular.evolve")
@@ -38,7 +38,8 @@ class EvaluationTask:
     ``rows`` are ``(module_id, amplitude_deg, offset_deg, phase_deg)``, keyed by final module
     ID, or by role ID when ``signature`` (the robot's configuration signature) is given;
     ``genes`` is the raw genome (for fitness functions that score genes directly, e.g.
-    analytic test functions).
+    analytic test functions); ``world`` a perturbed world to simulate (robust runs),
+    ``None`` the nominal one.
     """
 
     robot: str
@@ -50,6 +51,7 @@ class EvaluationTask:
     servo: str = DEFAULT_SERVO
     pcb: str | None = None
     signature: str | None = None
+    world: World | None = None
 
 
 @functools.lru_cache(maxsize=16)
@@ -87,6 +89,7 @@ def simulate_individual(
     record_fps: float | None = None,
     servo: str = DEFAULT_SERVO,
     pcb: str | None = None,
+    world: World | None = None,
 ) -> Episode:
     """Simulate one episode of ``gait_table``: open loop, or for a role table under the
     hormone controller's general protocol (the modules discover their roles first).
@@ -104,6 +107,7 @@ def simulate_individual(
         engine: ``"bullet"``, ``"planar"`` or ``"mujoco"``.
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
         servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
+        world: a perturbed world (``hormodular.sim.World``); ``None`` = nominal.
     """
     from hormodular.controller.role_table import RoleGaitTable
     from hormodular.sim import evaluate_gait
@@ -123,6 +127,7 @@ def simulate_individual(
         protocol="general",
         record_fps=record_fps,
         servo=load_run_servo(servo, pcb),
+        world=world,
     )
 
 
@@ -191,6 +196,7 @@ def simulate_task(task: EvaluationTask, *, record_fps: float | None = None) -> E
         record_fps=record_fps,
         servo=task.servo,
         pcb=task.pcb,
+        world=task.world,
     )
 
 

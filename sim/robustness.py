@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from hormodular.controller import Oscillator
     from hormodular.controller.role_table import GaitTables
     from hormodular.robots import Robot
-    from hormodular.sim.episode import ControllerName
+    from hormodular.sim.episode import ControllerName, EngineName
 
 _T = TypeVar("_T")
 
@@ -36,7 +36,8 @@ class GaitJob:
     """One episode to run: the gait (a table, or one oscillator per module) in a world.
 
     ``robot`` and ``servo`` are names or file paths (they cross process boundaries and
-    are loaded where the episode runs, as in evolution).
+    are loaded where the episode runs, as in evolution); ``engine`` is ``"bullet"`` or
+    ``"mujoco"`` (the engines that simulate perturbed worlds).
     """
 
     robot: str
@@ -48,6 +49,7 @@ class GaitJob:
     settings: SimSettings
     time_s: float
     world: World
+    engine: EngineName = "bullet"
 
 
 def _loaded(name: str, loader: Callable[[str], _T], cache: dict[str, _T]) -> _T:
@@ -76,6 +78,7 @@ def run_job(job: GaitJob) -> float:
             servo=servo,
             settings=job.settings,
             world=job.world,
+            engine=job.engine,
         )
     else:
         episode = evaluate_gait(
@@ -87,6 +90,7 @@ def run_job(job: GaitJob) -> float:
             controller=job.controller,
             settings=job.settings,
             world=job.world,
+            engine=job.engine,
         )
     return float(episode.speed_cm_s)
 

@@ -373,11 +373,14 @@ def _check_budget(body: RunSpec, settings: ServiceSettings) -> None:
     for name, value, limit in limits:
         if value > limit:
             raise invalid(name, f"at most {limit} on this service", value)
-    budget = body.population * body.generations * body.time_s
+    # A robust individual costs one episode per world; DE re-measures its members too.
+    worlds = max(1, body.robust) * (2 if body.robust and body.optimizer == "de" else 1)
+    budget = body.population * body.generations * body.time_s * worlds
     if budget > settings.max_budget_s:
         raise invalid(
             "budget",
-            f"population × generations × time_s = {budget:g} simulated s exceeds this "
+            f"population × generations × time_s × episodes per individual = {budget:g} "
+            "simulated s exceeds this "
             f"service's limit of {settings.max_budget_s:g} s",
             budget,
         )

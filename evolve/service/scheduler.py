@@ -344,6 +344,7 @@ class Scheduler:
                     created_at=time.time(),
                     failed=generation.failed,
                     retried=view.retried - retried_before,
+                    worlds_seed=generation.worlds_seed,
                 )
                 committed = self._commit(
                     record.id, row=row, state=evolution.state_dict(), best=best, stop=interrupt

@@ -16,6 +16,7 @@ from typing import Any
 
 import platformdirs
 from sqlalchemy import (
+    BigInteger,
     Boolean,
     DefaultClause,
     Float,
@@ -114,6 +115,8 @@ class _Generation(_Base):
     wall_s: Mapped[float] = mapped_column(Float)
     created_at: Mapped[float] = mapped_column(Float)
     failed: Mapped[int] = mapped_column(Integer, default=0)
+    # 32-bit unsigned: a BIGINT in PostgreSQL. NULL in nominal runs and older databases.
+    worlds_seed: Mapped[int | None] = mapped_column(BigInteger, nullable=True)
 
 
 def _record(run: _Run) -> RunRecord:
@@ -312,6 +315,7 @@ class SqlRunStore(RunStore):
                     wall_s=row.wall_s,
                     created_at=row.created_at,
                     failed=row.failed,
+                    worlds_seed=row.worlds_seed,
                 )
                 for row in session.scalars(query)
             ]
@@ -412,6 +416,7 @@ class SqlRunStore(RunStore):
                     wall_s=row.wall_s,
                     created_at=row.created_at,
                     failed=row.failed,
+                    worlds_seed=row.worlds_seed,
                 )
             )
             payload = session.get(_Payload, run_id)

@@ -104,6 +104,7 @@ class GenerationRow:
     ``evaluations`` the running total; ``wall_s`` the run's wall time so far. ``retried``
     counts this generation's evaluations that were re-run after losing their worker or node
     (added to the run's ``retried_evaluations``; not part of the history line).
+    ``worlds_seed`` is the seed of a robust run's perturbed worlds of this generation.
     """
 
     generation: int
@@ -115,6 +116,7 @@ class GenerationRow:
     created_at: float
     failed: int = 0
     retried: int = 0
+    worlds_seed: int | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """The ``history.jsonl`` line of this generation."""
@@ -126,6 +128,7 @@ class GenerationRow:
             "worst_cm_s": self.worst_cm_s,
             "wall_s": self.wall_s,
             "failed": self.failed,
+            "worlds_seed": self.worlds_seed,
         }
 
 
