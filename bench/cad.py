@@ -11,44 +11,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 from collections.abc import Sequence
-from typing import Any
 
-
-def bench_build(servo, pcb, *, repeats: int = 3) -> dict[str, Any]:
-    """Time ``repeats`` fresh builds of both halves; report the best and every run.
-
-    Args:
-        servo: a :class:`hormodular.cad.Servo`.
-        pcb: a :class:`hormodular.cad.Pcb`.
-        repeats: number of timed builds (at least 1).
-    """
-    from hormodular.cad.module import REPYModule
-
-    times = []
-    for _ in range(max(1, repeats)):
-        start = time.perf_counter()
-        module = REPYModule(servo, pcb)
-        lower = module.lower_mesh()
-        upper = module.upper_mesh()
-        times.append(time.perf_counter() - start)
-    return {
-        "servo": servo.name,
-        "build_s": round(min(times), 4),
-        "pcb": pcb.name,
-        "horn": servo.horns[0].name,
-        "repeats": len(times),
-        "runs_s": [round(t, 4) for t in times],
-        "triangles": {"lower": len(lower.faces), "upper": len(upper.faces)},
-    }
+from hormodular.cad.buildtime import bench_build
+from hormodular.cad.pcb import load_pcb
+from hormodular.cad.servo import load_servo
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the benchmark for one servo and print the JSON result."""
-    from hormodular.cad.pcb import load_pcb
-    from hormodular.cad.servo import load_servo
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--servo", default="futaba3003s")
     parser.add_argument("--pcb", default=None)

@@ -140,13 +140,13 @@ def load(frames: int = 1000) -> dict[str, object]:
     return result
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
     """Run the sweep (or the load run) and print its statistics."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--step", type=int, default=5, help="servo degrees between samples")
     parser.add_argument("--load", type=int, metavar="FRAMES", help="timing under full load")
     parser.add_argument("--json", action="store_true", help="JSON on stdout")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     result = load(args.load) if args.load else sweep(args.step)
     print(json.dumps(result) if args.json else result)
     return 0

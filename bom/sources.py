@@ -6,7 +6,6 @@ Each function converts another folder's output into the small records of
 
 from __future__ import annotations
 
-import importlib
 import json
 import logging
 import math
@@ -17,6 +16,9 @@ from decimal import Decimal
 from pathlib import Path
 from typing import Any
 
+from hormodular import cad as cad_api
+from hormodular import pcb as pcb_api
+from hormodular import robots
 from hormodular.bom.catalog import Catalog
 from hormodular.bom.compose import BoardParts, CadFacts, PrintedPart, RobotFacts, item_part
 from hormodular.bom.compose import kit_parts as _kit_parts
@@ -33,7 +35,7 @@ def robot_facts(name_or_path: str) -> RobotFacts:
     Raises:
         RobotFileError: unknown robot or bad file (from ``hormodular.robots``).
     """
-    robot = _api("hormodular.robots", "load_robot")(name_or_path)
+    robot = robots.load_robot(name_or_path)
     return RobotFacts(
         name=robot.name,
         module_count=len(robot.modules),
@@ -44,12 +46,12 @@ def robot_facts(name_or_path: str) -> RobotFacts:
 
 def bundled_robots() -> list[str]:
     """Names of the robots shipped with hormodular."""
-    return list(_api("hormodular.robots", "bundled_robot_names")())
+    return list(robots.bundled_robot_names())
 
 
 def builtin_servos() -> list[str]:
     """Names of the servos the CAD knows."""
-    return list(_api("hormodular.cad", "builtin_servos")())
+    return list(cad_api.builtin_servos())
 
 
 def cad_facts(servo: str, *, parts_json: Path | None = None) -> CadFacts:
@@ -76,7 +78,7 @@ def servo_name(servo: str) -> str:
     """The name of a built-in servo or of the servo a servo file describes."""
     if servo in builtin_servos():
         return servo
-    return str(_api("hormodular.cad", "load_servo")(servo).name)
+    return str(cad_api.load_servo(servo).name)
 
 
 def cad_facts_from_parts(
@@ -184,12 +186,11 @@ def sliced_facts(cad: CadFacts, servo_source: str | None = None) -> CadFacts:
 
     ``servo_source`` is the servo's name or file (default: ``cad.servo``, a built-in name).
     """
-    slicer_error = _api("hormodular.cad", "SlicerError")
-    servo = _api("hormodular.cad", "load_servo")(servo_source or cad.servo)
-    pcb = _api("hormodular.cad", "load_pcb")(servo.default_pcb)
+    servo = cad_api.load_servo(servo_source or cad.servo)
+    pcb = cad_api.load_pcb(servo.default_pcb)
     try:
-        parts = _api("hormodular.cad.printplan", "slice_module_parts")(servo, pcb)
-    except slicer_error as error:
+        parts = cad_api.slice_module_parts(servo, pcb)
+    except cad_api.SlicerError as error:
         if "not found" not in error.message:
             raise
         log.warning("printed-part masses from the CAD estimate: %s", error.message)
@@ -204,10 +205,9 @@ def _screw_count(data: Mapping[str, Any], servo: str, source: str) -> int:
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise BomError("screw_count must be a whole number", source=source)
             return value
-    module_class = _api("hormodular.cad", "REPYModule")
-    servo_spec = _api("hormodular.cad", "load_servo")(servo)
-    pcb = _api("hormodular.cad", "load_pcb")(str(data.get("pcb") or servo_spec.default_pcb))
-    return int(module_class(servo_spec, pcb).screw_count)
+    servo_spec = cad_api.load_servo(servo)
+    pcb = cad_api.load_pcb(str(data.get("pcb") or servo_spec.default_pcb))
+    return int(cad_api.REPYModule(servo_spec, pcb).screw_count)
 
 
 def _material(data: Mapping[str, Any], source: str) -> tuple[Decimal | None, Decimal | None]:
@@ -229,44 +229,28 @@ def _material(data: Mapping[str, Any], source: str) -> tuple[Decimal | None, Dec
 
 def _build_parts(servo: str) -> dict[str, Any]:
     """``servo``'s parts.json on its default board, as ``hormodular build`` makes it."""
-    servo_spec = _api("hormodular.cad", "load_servo")(servo)
-    pcb = _api("hormodular.cad", "load_pcb")(servo_spec.default_pcb)
-    build_parts = _api("hormodular.cad", "build_parts")
+    servo_spec = cad_api.load_servo(servo)
+    pcb = cad_api.load_pcb(servo_spec.default_pcb)
     with tempfile.TemporaryDirectory(prefix="hormodular-bom-cad-") as tmp:
         log.info("building the CAD parts of %s to weigh them", servo)
-        return dict(build_parts(servo_spec, pcb, Path(tmp)))
+        return dict(cad_api.build_parts(servo_spec, pcb, Path(tmp)))
 
 
 def board_parts(catalog: Catalog, *, pricing: str) -> BoardParts:
     """The parts of one control board: the one place that decides their source.
 
     Thesis pricing: appendix A's itemisation. Catalog pricing: the KiCad project's
-    BOM through ``hormodular.pcb.board_bom()`` when that exists (plus the bare PCB),
-    else the catalog's ``control-board`` kit (appendix A with one PCB per board).
+    BOM through ``hormodular.pcb.board_bom()`` plus the bare PCB.
     """
     if pricing == "thesis":
         kit = catalog.kit("control-board-thesis")
         return BoardParts(_kit_parts(kit, catalog, pricing=pricing), kit.note or kit.name)
-    rows = _pcb_board_bom()
-    if rows is None:
-        kit = catalog.kit("control-board")
-        return BoardParts(_kit_parts(kit, catalog, pricing=pricing), kit.note or kit.name)
+    rows = list(pcb_api.board_bom())
     extras = _kit_parts(catalog.kit("control-board-extras"), catalog, pricing=pricing)
     return BoardParts(
         (*pcb_board_parts(rows, catalog), *extras),
         "KiCad project BOM (hormodular.pcb.board_bom()) plus the bare PCB",
     )
-
-
-def _pcb_board_bom() -> list[Any] | None:
-    try:
-        pcb = importlib.import_module("hormodular.pcb")
-    except ImportError:
-        return None
-    board_bom = getattr(pcb, "board_bom", None)
-    if board_bom is None:
-        return None
-    return list(board_bom())
 
 
 def _row_value(row: Any, name: str) -> Any:
@@ -337,9 +321,9 @@ CONTROL_BOARD_OUTLINE = "skymega"
 
 def board_placement(servo: str) -> str:
     """Which board a robot of ``servo`` modules carries and where it sits, in words."""
-    servo_spec = _api("hormodular.cad", "load_servo")(servo)
-    outline = _api("hormodular.cad", "load_pcb")(servo_spec.default_pcb)
-    main = _api("hormodular.cad", "load_pcb")(CONTROL_BOARD_OUTLINE)
+    servo_spec = cad_api.load_servo(servo)
+    outline = cad_api.load_pcb(servo_spec.default_pcb)
+    main = cad_api.load_pcb(CONTROL_BOARD_OUTLINE)
     board = (
         f"the control board priced here is the SkyMegaSMD-style board of pcb/project "
         f"({main.side_mm:g} x {main.side_mm:g} mm)"
@@ -352,14 +336,3 @@ def board_placement(servo: str) -> str:
         "control board: the boards ride outside the modules (on top of a module or on a "
         "tether), wired to the servos"
     )
-
-
-def _api(module: str, name: str) -> Any:
-    """``module.name``, or a BomError saying that part of hormodular is not installed."""
-    try:
-        value = getattr(importlib.import_module(module), name, None)
-    except ImportError as error:
-        raise BomError(f"{module} cannot be imported: {error}", field=name) from None
-    if value is None:
-        raise BomError(f"{module} has no {name} (that part of hormodular is not installed)")
-    return value

@@ -25,6 +25,7 @@ _EXPORTS: dict[str, str] = {
     "PrintProfileError": "errors",
     "SlicerError": "errors",
     "print_plan": "printplan",
+    "slice_module_parts": "printplan",
     "ServoSpecError": "errors",
     "build_parts": "export",
     "module_summary": "export",

@@ -169,7 +169,7 @@ def run_render(args: argparse.Namespace) -> int:
 
 def run_bench(args: argparse.Namespace) -> int:
     """Time building both halves (lower + default upper, as meshes) of a fresh module."""
-    from hormodular.bench.cad import bench_build
+    from hormodular.cad.buildtime import bench_build
 
     servo, pcb = hardware_from_args(args)
     result = bench_build(servo, pcb, repeats=args.repeats)

@@ -1,20 +1,16 @@
-"""Controller commands: ``hormodular id``, ``discover`` and ``hormone-bench``."""
+"""Controller commands: ``hormodular id`` and ``discover``."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import logging
-from collections.abc import Mapping, Sequence
-from pathlib import Path
-
-from hormodular import argtypes
 
 log = logging.getLogger("hormodular.controller")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add ``id``, ``discover`` and ``hormone-bench`` to the command line."""
+    """Add ``id`` and ``discover`` to the command line."""
     id_parser = subparsers.add_parser(
         "id",
         help="module ID from the IDcalculator notation (or the notation of an ID)",
@@ -48,16 +44,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="also print, period by period, the hormones each module received and sent",
     )
     discover_parser.set_defaults(func=run_discover)
-
-    bench_parser = subparsers.add_parser(
-        "hormone-bench",
-        help="concurrent modules on lossy links: convergence and wrong-gait time (bench)",
-    )
-    bench_parser.add_argument("--seeds", type=argtypes.integer(maximum=10_000), default=10)
-    bench_parser.add_argument("--duration", type=float, default=10.0, help="simulated s per run")
-    bench_parser.add_argument("--lifetimes", type=int, nargs="+", default=[1, 4, 8])
-    bench_parser.add_argument("--json", action="store_true", help="JSON lines on stdout")
-    bench_parser.set_defaults(func=run_bench)
 
 
 def run_id(args: argparse.Namespace) -> int:
@@ -134,77 +120,3 @@ def run_discover(args: argparse.Namespace) -> int:
             line += f"  {m.role_id}"
         print(line.rstrip())
     return 0
-
-
-def run_bench(args: argparse.Namespace) -> int:
-    """Run ``bench/hormones.py`` with the given options.
-
-    Raises:
-        ControllerError: fewer than one seed or lifetime period, or a duration <= 0.
-    """
-    import math
-
-    from hormodular.bench.hormones import main
-    from hormodular.controller.errors import ControllerError
-
-    if args.seeds < 1:
-        raise ControllerError(f"need at least 1 seed, got {args.seeds}", field="--seeds")
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        raise ControllerError(f"must be > 0 s, got {args.duration}", field="--duration")
-    if any(n < 1 for n in args.lifetimes):
-        raise ControllerError(
-            f"lifetimes must be >= 1 period, got {args.lifetimes}", field="--lifetimes"
-        )
-
-    options = ["--seeds", str(args.seeds), "--duration", str(args.duration), "--lifetimes"]
-    options += [str(n) for n in args.lifetimes]
-    return main([*options, *(["--json"] if args.json else [])])
-
-
-def add_protocol_options(parser: argparse.ArgumentParser) -> None:
-    """``--protocol`` (default general) and ``--role-table`` of ``--controller hormone``."""
-    parser.add_argument(
-        "--protocol",
-        choices=("general", "thesis"),
-        default=None,
-        help="hormone protocol of --controller hormone (default general: role-keyed gait "
-        "tables; thesis: gait tables keyed by final module ID)",
-    )
-    parser.add_argument(
-        "--role-table",
-        type=Path,
-        action="append",
-        default=[],
-        metavar="PATH",
-        help="general protocol: a role gait table file or a folder of them (repeatable)",
-    )
-
-
-def check_role_tables(robot: object, tables: Mapping[str, object], paths: Sequence[Path]) -> None:
-    """Refuse ``--role-table`` files none of which is for ``robot``'s configuration.
-
-    Without the check the robot silently runs the bundled table (or stands still).
-
-    Raises:
-        ControllerError: ``tables`` is not empty and holds no table with the signature
-            the general protocol finds for ``robot``; both signatures are named.
-    """
-    from hormodular.controller.errors import ControllerError
-    from hormodular.controller.network import discover
-
-    if not tables:
-        return
-    signature = discover(robot, protocol="general").signature  # type: ignore[arg-type]
-    if signature in tables:
-        return
-    given = ", ".join(
-        f"{key}" + (f" ({table.robot})" if getattr(table, "robot", "") else "")
-        for key, table in sorted(tables.items())
-    )
-    raise ControllerError(
-        f"no role table for this robot: {robot.name} has signature {signature}, the "  # type: ignore[attr-defined]
-        f"files hold {given} (an 'evolve run' of this robot writes one, role-gait-table.txt; "
-        "or drop --role-table)",
-        source=", ".join(map(str, paths)),
-        field="--role-table",
-    )

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from hormodular.controller.errors import ControllerError
+from hormodular.controller.general_module import GeneralModule
 from hormodular.controller.orientation import Orientation
 from hormodular.controller.thesis_module import ROLE_HEAD, Module, ModuleState
 from hormodular.robots import Link, Robot
@@ -28,12 +29,6 @@ def _module_factory(protocol: str) -> Callable[..., Any]:
     if protocol == "thesis":
         return Module
     if protocol == "general":
-        from hormodular.importable import module_exists
-
-        if not module_exists("hormodular.controller.general_module"):
-            raise ControllerError("the general protocol is not available yet", field="protocol")
-        from hormodular.controller.general_module import GeneralModule
-
         return GeneralModule
     raise ControllerError(
         f"unknown protocol {protocol!r}; use one of {', '.join(PROTOCOLS)}", field="protocol"

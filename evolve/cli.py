@@ -13,7 +13,7 @@ from typing import Any
 from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
-from hormodular.importable import module_exists
+from hormodular.evolve.servicecli import register_service
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -73,10 +73,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_execution(compare)
     compare.set_defaults(func=_compare)
 
-    if module_exists("hormodular.evolve.servicecli"):  # the HTTP service's ``serve`` command
-        from hormodular.evolve.servicecli import register_service
-
-        register_service(commands)
+    register_service(commands)  # the HTTP service's ``serve`` command
 
     parser.set_defaults(func=lambda args: _usage(parser))
 

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from hormodular import argtypes
-from hormodular.controller.cli import add_protocol_options, check_role_tables
+from hormodular.controller.options import add_protocol_options, check_role_tables
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

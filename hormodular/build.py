@@ -1,34 +1,17 @@
 """``hormodular build``: regenerate every artifact the project knows how to make.
 
 Each stage is a module with ``build(out: Path, *, json_lines: bool) -> list[Artifact]``
-that writes below ``out/<stage>/``; a stage is named by its folder (``cad`` for
-``hormodular.cad.build``) unless :data:`STAGE_NAMES` names it. Stages run in data-flow
-order, so a later stage (the BOM) may read what an earlier one (CAD, PCB) wrote into
-the same ``out``.
+that writes below ``out/<stage>/``; the packages declare their stages in their
+``entries`` tables (:mod:`hormodular.registry`). Stages run in data-flow order, so a
+later stage (the BOM) may read what an earlier one (CAD, PCB) wrote into the same ``out``.
 """
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from hormodular.importable import module_exists
-
-#: Build stages in data-flow order.
-BUILD_STAGES: tuple[str, ...] = (
-    "hormodular.robots.build",
-    "hormodular.cad.build",
-    "hormodular.cad.printbuild",
-    "hormodular.sim.build",
-    "hormodular.firmware.build",
-    "hormodular.pcb.build",
-    "hormodular.bom.build",
-    "hormodular.evolve.build",
-)
-
-#: Stages that are not their folder's ``build`` module.
-STAGE_NAMES: dict[str, str] = {"hormodular.cad.printbuild": "print"}
+from hormodular import registry
 
 
 @dataclass(frozen=True)
@@ -40,16 +23,30 @@ class Artifact:
 
 
 def available_stages() -> list[str]:
-    """Short names (``robots``, ``cad``...) of the stages present in this install."""
-    return [_short(name) for name in BUILD_STAGES if module_exists(name)]
+    """Short names (``robots``, ``cad``...) of every stage, in data-flow order."""
+    return [stage.name for stage in registry.stages()]
 
 
-def _short(module: str) -> str:
-    return STAGE_NAMES.get(module, module.split(".")[1])
+def check_stages(names: list[str]) -> None:
+    """Refuse to start when a stage of ``names`` needs an extra that is not installed.
+
+    Raises:
+        MissingExtraError: the first such stage, with the extra to install.
+    """
+    for stage in registry.stages():
+        absent = registry.missing_extra(stage.extra) if stage.name in names else None
+        if absent is not None and stage.extra is not None:
+            raise registry.MissingExtraError(f"stage {stage.name}", stage.extra, absent)
 
 
 def run_stage(stage: str, out: Path, *, json_lines: bool = False) -> list[Artifact]:
-    """Run one stage by short name and return what it wrote."""
-    modules = {_short(name): name for name in BUILD_STAGES}
-    module = importlib.import_module(modules.get(stage, f"hormodular.{stage}.build"))
+    """Run one stage by short name and return what it wrote.
+
+    Raises:
+        RegistryError: no stage has that name.
+    """
+    stages = {s.name: s for s in registry.stages()}
+    if stage not in stages:
+        raise registry.RegistryError(f"unknown stage {stage!r}; known: {', '.join(stages)}")
+    module = registry.load(stages[stage])
     return list(module.build(out, json_lines=json_lines))

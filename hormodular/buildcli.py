@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from hormodular.build import Artifact, available_stages, run_stage
+from hormodular.build import Artifact, available_stages, check_stages, run_stage
 from hormodular.errors import HormodularError
 
 
@@ -34,6 +34,7 @@ def run(args: argparse.Namespace) -> int:
                 field="--only",
             )
         stages = [s for s in stages if s in args.only]
+    check_stages(stages)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     summary: list[dict[str, object]] = []

@@ -1,9 +1,11 @@
 """The ``hormodular`` command: one entry point for every part of the toolkit.
 
-Each folder contributes its commands through a ``cli`` module with
-``register(subparsers)``; every command function takes the parsed arguments and
-returns an exit status. Errors of the :class:`HormodularError` family become a
-one-line message and exit status 2.
+Each package declares its commands in its ``entries`` table (:mod:`hormodular.registry`):
+a name, a one-line help and the module whose ``register(subparsers)`` adds it. Only
+the module of the command that runs is imported; ``hormodular --help`` lists the
+commands from the tables alone. Every command function takes the parsed arguments and
+returns an exit status. Errors of the :class:`HormodularError` family (a missing
+optional extra among them) become a one-line message and exit status 2.
 """
 
 from __future__ import annotations
@@ -11,29 +13,17 @@ from __future__ import annotations
 import argparse
 import contextlib
 import difflib
-import importlib
 import logging
 import os
 import sys
 import warnings
 from collections.abc import Iterator, Sequence
 
-from hormodular import __version__
+from hormodular import __version__, registry
 from hormodular.errors import HormodularError
-from hormodular.importable import module_exists
 
-#: Modules that add commands, in the order their commands are listed.
-COMMAND_MODULES: tuple[str, ...] = (
-    "hormodular.robots.cli",
-    "hormodular.controller.cli",
-    "hormodular.cad.cli",
-    "hormodular.sim.cli",
-    "hormodular.evolve.cli",
-    "hormodular.firmware.cli",
-    "hormodular.pcb.cli",
-    "hormodular.bom.cli",
-    "hormodular.buildcli",
-)
+#: ``build_parser(ALL)`` registers every command (tests, documentation checks).
+ALL = "*"
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -71,17 +61,45 @@ class _Parser(argparse.ArgumentParser):
         return message
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the full argument parser with every registered command."""
+def build_parser(command: str | None = ALL) -> argparse.ArgumentParser:
+    """Return the argument parser; ``command`` says whose module to import.
+
+    With :data:`ALL` every command's module registers its command (every module is
+    imported); with a command's name only that command's module does, and every other
+    command is listed by its name and help alone; with None no module is imported.
+
+    Raises:
+        MissingExtraError: the module of ``command`` needs an extra that is missing.
+        RegistryError: the module of ``command`` does not exist.
+    """
     parser = _Parser(prog="hormodular", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"hormodular {__version__}")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMAND_MODULES:
-        if not module_exists(name):
+    entries = registry.commands()
+    wanted = {e.module: e for e in entries if command == ALL or e.name == command}
+    registered: set[str] = set()
+    for entry in entries:
+        if entry.name in registered:
             continue
-        importlib.import_module(name).register(subparsers)
+        if entry.module in wanted:
+            before = set(subparsers.choices)
+            registry.load(wanted.pop(entry.module)).register(subparsers)
+            registered |= set(subparsers.choices) - before
+            if entry.name not in registered:
+                raise registry.RegistryError(
+                    f"{entry.module} does not add the command {entry.name!r}",
+                    source="hormodular.registry",
+                )
+        else:
+            subparsers.add_parser(entry.name, help=entry.help)
+            registered.add(entry.name)
     return parser
+
+
+def _command(argv: Sequence[str]) -> str | None:
+    """The command named on the command line: the first word that is not an option."""
+    return next((word for word in argv if not word.startswith("-")), None)
 
 
 @contextlib.contextmanager
@@ -103,8 +121,13 @@ def _one_line_warnings() -> Iterator[None]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = sys.argv[1:] if argv is None else list(argv)
+    try:
+        parser = build_parser(_command(words))
+    except HormodularError as error:
+        print(f"hormodular: error: {error.message}", file=sys.stderr)
+        return EXIT_USAGE
+    args = parser.parse_args(words)
     logging.basicConfig(
         level=logging.WARNING - 10 * min(args.verbose, 2),
         format="%(levelname)s %(name)s: %(message)s",
@@ -119,6 +142,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(func(args) or EXIT_OK)
     except HormodularError as error:
         print(f"hormodular: error: {error.message}", file=sys.stderr)
+        return EXIT_USAGE
+    except ModuleNotFoundError as error:
+        # A command imports an optional extra's module only when it needs it.
+        top = (error.name or "").split(".")[0]
+        extra = registry.extra_of(top)
+        if extra is None:
+            raise
+        missing = registry.MissingExtraError(f"command {args.command}", extra, top)
+        print(f"hormodular: error: {missing.message}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("hormodular: interrupted", file=sys.stderr)

@@ -1,9 +1,7 @@
-"""Build stage ``robots``: bundled robots and gait tables, validated, and the doc pictures.
+"""Build stage ``robots``: the bundled robots, validated, and the conventions picture.
 
-Writes to ``out/robots/``: ``<robot>.yaml`` for every bundled robot,
-``gait-tables/gait-<robot>.txt`` and ``gait-tables/frequencies.txt`` (after checking
-that each thesis configuration's final IDs are exactly its table's rows), and the two
-pictures of docs/robots.md and docs/hormones.md.
+Writes to ``out/robots/``: ``<robot>.yaml`` for every bundled robot and the picture of
+docs/robots.md. The gait tables and the hormone pictures are the ``controller`` stage's.
 """
 
 from __future__ import annotations
@@ -13,14 +11,15 @@ from pathlib import Path
 
 from hormodular.build import Artifact
 from hormodular.fileio import write_text_atomic
+from hormodular.robots.diagram import draw_conventions
 from hormodular.robots.library import bundled_robot_names, load_robot
 from hormodular.robots.native import robot_to_yaml
 
 
 def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
-    """Validate and write every bundled robot and gait table; redraw the pictures.
+    """Validate and write every bundled robot; redraw the conventions picture.
 
-    A robot or table that does not validate stops the build with its error.
+    A robot that does not validate stops the build with its error.
     """
     folder = out / "robots"
     artifacts = []
@@ -31,7 +30,6 @@ def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
             Artifact(path, f"robot {name}: {robot.module_count} modules, validated tree")
         )
         _progress(json_lines, robot=name, path=path)
-    artifacts.extend(_gait_tables(folder / "gait-tables", json_lines))
     artifacts.extend(_pictures(folder))
     return artifacts
 
@@ -41,31 +39,10 @@ def _progress(json_lines: bool, **fields: object) -> None:
         print(json.dumps({"stage": "robots", **{k: str(v) for k, v in fields.items()}}), flush=True)
 
 
-def _gait_tables(folder: Path, json_lines: bool) -> list[Artifact]:
-    from hormodular.controller.tables import bundled_frequency_table, bundled_gait_table
-    from hormodular.controller.tables_check import check_bundled_tables
-
-    artifacts = []
-    for name, rows in check_bundled_tables().items():
-        path = bundled_gait_table(name).write(folder / f"gait-{name}.txt")
-        artifacts.append(Artifact(path, f"gait table {name}: {rows} rows = its final module IDs"))
-        _progress(json_lines, table=name, path=path)
-    path = bundled_frequency_table().write(folder / "frequencies.txt")
-    artifacts.append(Artifact(path, "frequency table: configuration ID -> Hz"))
-    return artifacts
-
-
 def _pictures(folder: Path) -> list[Artifact]:
-    from hormodular.controller.diagram import draw_general_example, draw_hormone_flow
-    from hormodular.robots.diagram import draw_conventions
-
     conventions = draw_conventions(folder / "robots-conventions.png")
-    flow = draw_hormone_flow(folder / "hormones-thesis-flow.png")
-    general = draw_general_example(folder / "hormones-general-tripod.png")
     return [
         Artifact(
             conventions, "connector/axis conventions picture (docs/img/robots-conventions.png)"
-        ),
-        Artifact(flow, "thesis hormone flow picture (docs/img/hormones-thesis-flow.png)"),
-        Artifact(general, "general protocol picture (docs/img/hormones-general-tripod.png)"),
+        )
     ]

@@ -61,7 +61,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     render.add_argument("--width", type=argtypes.pixels, default=320, help="px (320)")
     render.add_argument("--height", type=argtypes.pixels, default=240, help="px (240)")
-    from hormodular.controller.cli import add_protocol_options
+    from hormodular.controller.options import add_protocol_options
 
     add_protocol_options(render)
     render.set_defaults(func=_sim_render)
@@ -303,7 +303,7 @@ def _sim_run(args: argparse.Namespace) -> int:
 
 
 def _sim_render(args: argparse.Namespace) -> int:
-    from hormodular.controller.cli import check_role_tables
+    from hormodular.controller.options import check_role_tables
     from hormodular.controller.role_table import load_role_tables
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import wave_oscillators

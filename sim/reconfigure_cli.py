@@ -18,7 +18,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from hormodular import argtypes
-from hormodular.controller.cli import add_protocol_options, check_role_tables
+from hormodular.controller.options import add_protocol_options, check_role_tables
 
 log = logging.getLogger("hormodular.sim")
 

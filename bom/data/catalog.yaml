@@ -455,33 +455,6 @@ kits:
       - {item: servo-header-2x4, quantity: 1}
       - {item: pin-strip-36-straight, quantity: 1}
       - {item: pin-strip-36-angled, quantity: 1}
-  # The same board for catalog pricing until the KiCad project's BOM is available
-  # (hormodular.pcb.board_bom()); one PCB per board.
-  control-board:
-    per: board
-    note: >-
-      catalog kit control-board (appendix A itemisation with one PCB per board and the
-      power connectors at 0.235 each; no KiCad BOM available)
-    parts:
-      - {item: skymega-pcb, quantity: 1}
-      - {item: led-red-0603, quantity: 2}
-      - {item: led-blue-0603, quantity: 2}
-      - {item: led-green-0603, quantity: 1}
-      - {item: atmega328p-au, quantity: 1}
-      - {item: resistor-1k-0603, quantity: 5}
-      - {item: resistor-10k-0603, quantity: 3}
-      - {item: capacitor-100n-0603, quantity: 4}
-      - {item: capacitor-1u-0603, quantity: 8}
-      - {item: capacitor-27p-0603, quantity: 2}
-      - {item: tantalum-10u-1206, quantity: 2}
-      - {item: crystal-16mhz, quantity: 1}
-      - {item: tact-switch-smd, quantity: 2}
-      - {item: ldo-mic5205-5v, quantity: 1}
-      - {item: molex-power-2pin, quantity: 2}
-      - {item: power-switch-2pos, quantity: 1}
-      - {item: servo-header-2x4, quantity: 1}
-      - {item: pin-strip-36-straight, quantity: 1}
-      - {item: pin-strip-36-angled, quantity: 1}
   # Catalog pricing with the KiCad project's BOM: what a board needs beyond its
   # component list (the bare PCB is manufactured, not placed).
   control-board-extras:

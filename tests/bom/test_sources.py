@@ -48,15 +48,6 @@ def test_parts_json_without_a_lower_part_is_refused() -> None:
         cad_facts_from_parts(data, servo="futaba3003s", source="parts.json")
 
 
-def test_board_parts_come_from_the_catalog_kit_without_a_pcb_bom(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    monkeypatch.delattr(hormodular.pcb, "board_bom", raising=False)
-    board = board_parts(load_catalog(), pricing="catalog")
-    assert "catalog kit" in board.source
-    assert {p.item_id: p.quantity for p in board.parts}["skymega-pcb"] == 1
-
-
 @dataclass(frozen=True)
 class _Row:
     """The fields of hormodular.pcb.BoardPart the BOM reads."""

@@ -69,24 +69,12 @@ def test_build_writes_every_bundled_robot(tmp_path: Path) -> None:
     for name in EXPECTED_COUNTS:
         again = load_robot(tmp_path / "robots" / f"{name}.yaml")
         assert again.modules == load_robot(name).modules
-    for picture_name in (
-        "robots-conventions.png",
-        "hormones-thesis-flow.png",
-        "hormones-general-tripod.png",
-    ):
-        picture = tmp_path / "robots" / picture_name
-        assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert picture.stat().st_size < 300_000
-        # docs/ shows exactly what the build draws (refresh: copy from build/robots/).
-        shown = Path(__file__).resolve().parents[2] / "docs" / "img" / picture_name
-        assert picture.read_bytes() == shown.read_bytes(), f"docs/img/{picture_name} is stale"
-    tables = tmp_path / "robots" / "gait-tables"
-    assert sorted(p.name for p in tables.iterdir()) == [
-        "frequencies.txt",
-        "gait-MultiDof-11-2.txt",
-        "gait-MultiDof-7-tripod.txt",
-        "gait-MultiDof-9-quad.txt",
-    ]
+    picture = tmp_path / "robots" / "robots-conventions.png"
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert picture.stat().st_size < 300_000
+    # docs/ shows exactly what the build draws (refresh: copy from build/robots/).
+    shown = Path(__file__).resolve().parents[2] / "docs" / "img" / picture.name
+    assert picture.read_bytes() == shown.read_bytes(), f"docs/img/{picture.name} is stale"
 
 
 def test_cli_check_warns_about_faces_that_do_not_face(

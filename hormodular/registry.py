@@ -1,0 +1,170 @@
+"""Where the CLI, ``hormodular build`` and the benchmarks find what each package offers.
+
+Every package declares its entries in a small table, ``hormodular.<package>.entries``
+(``COMMANDS``, ``STAGES``, ``BENCHES``), naming modules by their dotted names; the
+packages are listed in :data:`PACKAGES` in data-flow order. Reading the tables imports
+no command, stage or bench module: a module is imported only when its entry runs
+(:func:`load`). A table or module that does not exist is a :class:`RegistryError` (a
+bug in the package, not in the user's input), never a silently missing entry. A
+module that needs an optional dependency that is not installed raises
+:class:`MissingExtraError`, which names the extra to install.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from dataclasses import dataclass
+from functools import cache
+from types import ModuleType
+
+from hormodular.errors import HormodularError
+
+#: Packages with an ``entries`` table, in data-flow order (the order of ``--help``).
+PACKAGES: tuple[str, ...] = (
+    "hormodular.robots",
+    "hormodular.controller",
+    "hormodular.cad",
+    "hormodular.sim",
+    "hormodular.evolve",
+    "hormodular.firmware",
+    "hormodular.pcb",
+    "hormodular.bom",
+    "hormodular.bench",
+)
+
+#: Optional extras (``pip install 'hormodular[EXTRA]'``) and a module each one installs;
+#: the core install (numpy, PyYAML, pydantic, rich, platformdirs, cobs) needs none.
+EXTRAS: dict[str, tuple[str, ...]] = {
+    "plot": ("matplotlib", "PIL"),
+    "cad": ("manifold3d", "trimesh", "scipy", "matplotlib"),
+    "sim": ("pybullet", "mujoco", "pymunk", "yourdfpy", "cma", "manifold3d"),
+    "pcb": ("gerbonara", "shapely", "kikit", "manifold3d"),
+    "service": ("fastapi", "fastapi_offline", "uvicorn", "sqlalchemy", "httpx", "pybullet"),
+    "postgres": ("psycopg", "fastapi"),
+    "ray": ("ray", "pybullet"),
+    "hardware": ("serial",),
+}
+
+
+class RegistryError(HormodularError):
+    """An entry names a module (or table) that does not exist: a packaging bug."""
+
+
+class MissingExtraError(HormodularError):
+    """An entry needs an optional extra that is not installed."""
+
+    def __init__(self, what: str, extra: str, missing: str):
+        super().__init__(
+            f"{what} needs the [{extra}] extra ({missing} is not installed): "
+            f"pip install 'hormodular[{extra}]'"
+        )
+        self.extra = extra
+
+
+@dataclass(frozen=True)
+class Command:
+    """A top-level command; ``module.register(subparsers)`` adds it (and its subcommands)."""
+
+    name: str
+    module: str
+    help: str
+    extra: str | None = None
+
+
+@dataclass(frozen=True)
+class Stage:
+    """A ``hormodular build`` stage; ``module.build(out, json_lines=...)`` runs it."""
+
+    name: str
+    module: str
+    extra: str | None = None
+
+
+@dataclass(frozen=True)
+class Bench:
+    """A benchmark; ``module.main(argv)`` runs it (also ``python -m MODULE``)."""
+
+    name: str
+    module: str
+    help: str
+    extra: str | None = None
+
+
+#: The core package's own entries.
+CORE_COMMANDS = (Command("build", "hormodular.buildcli", "regenerate every artifact from source"),)
+CORE_BENCHES = (
+    Bench(
+        "startup",
+        "hormodular.bench.startup",
+        "start-up time of hormodular --help, id and discover",
+    ),
+)
+
+
+@cache
+def _table(package: str) -> ModuleType:
+    name = f"{package}.entries"
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as error:
+        if error.name in (package, name):
+            raise RegistryError(f"{name} does not exist", source="hormodular.registry") from None
+        raise
+
+
+def commands() -> tuple[Command, ...]:
+    """Every command, in the order ``hormodular --help`` lists them."""
+    found = [c for p in PACKAGES for c in getattr(_table(p), "COMMANDS", ())]
+    return (*found, *CORE_COMMANDS)
+
+
+def stages() -> tuple[Stage, ...]:
+    """Every build stage, in data-flow order (a later stage may read an earlier one's)."""
+    return tuple(s for p in PACKAGES for s in getattr(_table(p), "STAGES", ()))
+
+
+def benches() -> tuple[Bench, ...]:
+    """Every benchmark, package by package."""
+    return (*(b for p in PACKAGES for b in getattr(_table(p), "BENCHES", ())), *CORE_BENCHES)
+
+
+def missing_extra(extra: str | None) -> str | None:
+    """The first module of ``extra`` that is not installed, or None when all are."""
+    for module in EXTRAS[extra] if extra else ():
+        if importlib.util.find_spec(module) is None:
+            return module
+    return None
+
+
+def extra_of(module: str) -> str | None:
+    """The smallest extra that installs the top-level module ``module``, or None."""
+    for extra, modules in EXTRAS.items():
+        if module in modules:
+            return extra
+    return None
+
+
+def load(entry: Command | Stage | Bench) -> ModuleType:
+    """Import the module of ``entry``.
+
+    Raises:
+        MissingExtraError: the entry's extra (or a module its import needs) is missing.
+        RegistryError: the entry's module does not exist.
+    """
+    what = f"{type(entry).__name__.lower()} {entry.name}"
+    absent = missing_extra(entry.extra)
+    if absent is not None and entry.extra is not None:
+        raise MissingExtraError(what, entry.extra, absent)
+    try:
+        return importlib.import_module(entry.module)
+    except ModuleNotFoundError as error:
+        top = (error.name or "").split(".")[0]
+        if top == "hormodular":
+            raise RegistryError(
+                f"{what}: module {error.name} does not exist", source="hormodular.registry"
+            ) from None
+        extra = extra_of(top)
+        if extra is None:
+            raise
+        raise MissingExtraError(what, extra, top) from None
