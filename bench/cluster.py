@@ -32,6 +32,8 @@ from typing import Any
 import httpx
 
 from hormodular.bench.service import start_service, stop_process
+from hormodular.evolve.executor import LocalExecutor
+from hormodular.evolve.runner import Evolution, RunSpec
 
 #: The run of the benchmark (the test uses a smaller one).
 SPEC = {"robot": "MultiDof-7-tripod", "population": 6, "generations": 3, "time_s": 2.0, "seed": 8}
@@ -211,9 +213,6 @@ class LoopbackCluster:
 
 def local_reference(spec: dict[str, Any]) -> dict[str, Any]:
     """The same run on the local process pool: best gait table and history figures."""
-    from hormodular.evolve.executor import LocalExecutor
-    from hormodular.evolve.runner import Evolution, RunSpec
-
     with LocalExecutor(1) as local:
         evolution = Evolution(RunSpec(**spec), evaluator=local)
         evolution.run()

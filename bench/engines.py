@@ -18,6 +18,12 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+from hormodular.controller import OscillatorLimitWarning, load_gait_table, oscillators_for
+from hormodular.fileio import write_json_atomic
+from hormodular.robots import load_robot
+from hormodular.sim.episode import evaluate_oscillators
+from hormodular.sim.gaits import default_gait, wave_oscillators
+
 THESIS_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 COMPARED_ENGINES: tuple[str, str] = ("bullet", "mujoco")
 
@@ -30,8 +36,6 @@ def _heading_deg(trajectory) -> float:
 
 def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, object, float]]]:
     """Robot name -> ``(label, gait table, frequency)`` of each run folder's best gait."""
-    from hormodular.controller import load_gait_table
-
     gaits: dict[str, list[tuple[str, object, float]]] = {}
     for folder in folders:
         state = json.loads((folder / "state.json").read_text(encoding="utf-8"))
@@ -47,11 +51,6 @@ def compare_engines(
     robot_name: str, gaits: Sequence[tuple[str, object, float]], *, time_s: float = 30.0
 ) -> list[dict[str, object]]:
     """One row per gait: speed and heading in each engine, their ratio and angle."""
-    from hormodular.controller import OscillatorLimitWarning, oscillators_for
-    from hormodular.robots import load_robot
-    from hormodular.sim.episode import evaluate_oscillators
-    from hormodular.sim.gaits import default_gait, wave_oscillators
-
     robot = load_robot(robot_name)
     _, thesis_table, thesis_frequency = default_gait(robot)
     drives = [
@@ -79,8 +78,6 @@ def compare_engines(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the comparison and write ``--out``; return the exit status."""
-    from hormodular.fileio import write_json_atomic
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", nargs="+", default=list(THESIS_ROBOTS))
     parser.add_argument("--run", type=Path, action="append", default=[], help="run folder")

@@ -16,17 +16,16 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from hormodular.evolve.compare import COMPARED, compare, format_table
+from hormodular.evolve.executor import LocalExecutor
 from hormodular.evolve.fitness import ENGINES
+from hormodular.fileio import write_json_atomic
 
 THESIS_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the comparison and write ``--out``; return the exit status."""
-    from hormodular.evolve.compare import COMPARED, compare, format_table
-    from hormodular.evolve.executor import LocalExecutor
-    from hormodular.fileio import write_json_atomic
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robots", nargs="+", default=list(THESIS_ROBOTS))
     parser.add_argument("--optimizers", nargs="+", choices=COMPARED, default=list(COMPARED))

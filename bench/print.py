@@ -20,6 +20,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from hormodular.cad.pcb import load_pcb
+from hormodular.cad.printplan import print_plan
+from hormodular.cad.servo import load_servo
+
 
 def bench_print(robot: str, servo, pcb) -> dict[str, Any]:
     """Time one print plan of ``robot`` into a temporary folder.
@@ -29,7 +33,6 @@ def bench_print(robot: str, servo, pcb) -> dict[str, Any]:
         servo: a :class:`hormodular.cad.Servo`.
         pcb: a :class:`hormodular.cad.Pcb`.
     """
-    from hormodular.cad.printplan import print_plan
 
     def cpu() -> float:
         own = resource.getrusage(resource.RUSAGE_SELF)
@@ -60,9 +63,6 @@ def _load() -> float:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the benchmark for one robot and servo and print the JSON result."""
-    from hormodular.cad.pcb import load_pcb
-    from hormodular.cad.servo import load_servo
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="MultiDof-7-tripod")
     parser.add_argument("--servo", default="futaba3003s")

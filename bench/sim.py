@@ -15,16 +15,16 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from hormodular.fileio import write_json_atomic
+from hormodular.robots import load_robot
+from hormodular.sim.benchmark import bench_bullet, bench_planar
+
 BULLET_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-11-2")
 PLANAR_ROBOTS: tuple[str, ...] = ("Kusanagi-8",)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the benchmarks and write ``--out``; return the exit status."""
-    from hormodular.fileio import write_json_atomic
-    from hormodular.robots import load_robot
-    from hormodular.sim.benchmark import bench_bullet, bench_planar
-
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--time", type=float, default=30.0, dest="time_s")
     parser.add_argument("--no-fidelity", action="store_true")

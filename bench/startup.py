@@ -5,7 +5,7 @@ script next to this Python) and reports the median, minimum and maximum wall tim
 median CPU time (user + system, which a busy machine inflates less than wall time) and
 the 1-minute load average before the runs, since the machine may be shared::
 
-    .venv/bin/python -m hormodular.bench.startup [--runs 5] [--json]
+    .venv/bin/python -m hormodular.bench.startup [--runs 5] [--json] [--program PATH]
 """
 
 from __future__ import annotations
@@ -34,8 +34,12 @@ def executable() -> Path:
     return Path(sys.executable).with_name("hormodular")
 
 
-def time_command(arguments: Sequence[str], runs: int) -> dict[str, object]:
+def time_command(
+    arguments: Sequence[str], runs: int, program: Path | None = None
+) -> dict[str, object]:
     """Run ``hormodular ARGUMENTS`` ``runs`` times; return the wall times in seconds.
+
+    ``program`` is the ``hormodular`` script to run (default: :func:`executable`).
 
     Raises:
         RuntimeError: the command exited with a status other than 0.
@@ -45,7 +49,10 @@ def time_command(arguments: Sequence[str], runs: int) -> dict[str, object]:
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run(
-            [str(executable()), *arguments], capture_output=True, text=True, check=False
+            [str(program or executable()), *arguments],
+            capture_output=True,
+            text=True,
+            check=False,
         )
         times.append(time.perf_counter() - start)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -67,11 +74,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5, help="runs per command (default 5)")
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
+    parser.add_argument(
+        "--program",
+        type=Path,
+        default=None,
+        help="the hormodular script to time (default: the one beside this Python)",
+    )
     args = parser.parse_args(argv)
     if args.runs < 1:
         parser.error(f"--runs must be >= 1, got {args.runs}")
     load = os.getloadavg()[0]
-    results = [time_command(command, args.runs) for command in COMMANDS]
+    results = [time_command(command, args.runs, args.program) for command in COMMANDS]
     if args.json:
         print(json.dumps({"load_1min": round(load, 2), "cpus": os.cpu_count(), "results": results}))
     else:

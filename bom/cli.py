@@ -7,6 +7,9 @@ import json
 import sys
 from pathlib import Path
 
+from hormodular.cad import load_servo
+from hormodular.fileio import write_text_atomic
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``bom`` command group."""
@@ -92,7 +95,6 @@ def run_report(args: argparse.Namespace) -> int:
     from hormodular.bom.errors import BomError
     from hormodular.bom.render import render
     from hormodular.bom.report import bom_report
-    from hormodular.fileio import write_text_atomic
 
     if args.quantity < 1:
         raise BomError("must be at least 1", field="--quantity")
@@ -209,8 +211,6 @@ def _add_servo(args: argparse.Namespace) -> int:
 
     from hormodular.bom.catalog import catalog_with_servo
     from hormodular.bom.errors import BomError
-    from hormodular.cad import load_servo
-    from hormodular.fileio import write_text_atomic
 
     if args.price is None or args.out is None:
         raise BomError("--add-servo needs --price EUR and --out CATALOG", field="--add-servo")

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hormodular import argtypes
+from hormodular.progress import progress
 
 if TYPE_CHECKING:
     from hormodular.cad.pcb import Pcb
@@ -186,7 +187,6 @@ def run_bench(args: argparse.Namespace) -> int:
 def run_print(args: argparse.Namespace) -> int:
     """Write a robot's print plan: plates as 3MF, their G-code and pictures, print.json."""
     from hormodular.cad.printplan import print_plan
-    from hormodular.progress import progress
 
     servo, pcb = hardware_from_args(args)
     with progress(total=None, description="cad print") as bar:

@@ -52,6 +52,7 @@ from hormodular.cad.slicer import (
     slice_model,
 )
 from hormodular.fileio import write_bytes_atomic, write_json_atomic
+from hormodular.robots import load_robot
 
 log = logging.getLogger("hormodular.cad")
 
@@ -198,8 +199,6 @@ def print_plan(
         PrintProfileError: bad profile, or a part larger than the bed.
         RobotFileError, ServoSpecError, PcbSpecError: bad input files.
     """
-    from hormodular.robots import load_robot
-
     slicer = find_slicer()
     profile = load_profile(slicer, profile_path)
     model = load_robot(robot)

@@ -6,6 +6,8 @@ import argparse
 import json
 import logging
 
+from hormodular.robots import load_robot
+
 log = logging.getLogger("hormodular.controller")
 
 
@@ -86,7 +88,6 @@ def run_id(args: argparse.Namespace) -> int:
 def run_discover(args: argparse.Namespace) -> int:
     """Run discovery and print the per-module table (or JSON)."""
     from hormodular.controller.network import discover
-    from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
     result = discover(robot, protocol=args.protocol)

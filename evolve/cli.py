@@ -14,6 +14,7 @@ from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
 from hormodular.evolve.servicecli import register_service
+from hormodular.progress import progress
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -123,7 +124,6 @@ def _executor(args: argparse.Namespace) -> Any:
 
 
 def _drive(args: argparse.Namespace, start: Any, total: int, done: int) -> int:
-    from hormodular.progress import progress
 
     with (
         _executor(args) as executor,

@@ -12,7 +12,11 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from hormodular.cad import load_pcb, load_servo
+from hormodular.controller import GaitParameters, GaitTable
 from hormodular.errors import HormodularError
+from hormodular.robots import load_robot
+from hormodular.sim import evaluate_gait
 
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
@@ -54,8 +58,6 @@ def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> object
     """
     import dataclasses
 
-    from hormodular.cad import load_pcb, load_servo
-
     loaded = load_servo(servo)
     if pcb is None:
         return loaded
@@ -65,7 +67,6 @@ def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> object
 
 @functools.lru_cache(maxsize=16)
 def _load_robot(name_or_path: str) -> Robot:
-    from hormodular.robots import load_robot
 
     return load_robot(name_or_path)
 
@@ -96,8 +97,6 @@ def simulate_individual(
         record_fps: also record the episode for the 3-D viewer (``Episode.recording``).
         servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
     """
-    from hormodular.sim import evaluate_gait
-
     loaded = _load_robot(robot) if isinstance(robot, str) else robot
     return evaluate_gait(
         loaded,
@@ -146,8 +145,6 @@ def _scored(episode: Episode, robot: object, frequency_hz: float) -> float:
 def simulate_task(task: EvaluationTask, *, record_fps: float | None = None) -> Episode:
     """Simulate the episode of ``task``: its gait rows on its robot, servo and board
     (recorded for the 3-D viewer at ``record_fps`` when given)."""
-    from hormodular.controller import GaitParameters, GaitTable
-
     table = GaitTable(
         entries={
             module_id: GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p)

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hormodular.controller import GaitParameters, GaitTable, discover
 from hormodular.evolve.errors import EvolveError
 
 if TYPE_CHECKING:
@@ -129,8 +130,6 @@ class GaitGenome:
         thesis' gene layout; the general protocol reads the same gait re-keyed by role
         (``role-gait-table.txt``).
         """
-        from hormodular.controller import discover
-
         discovery = discover(robot, protocol=protocol)
         ordered = [discovery.ids[index] for index in sorted(discovery.ids)]
         return cls(
@@ -171,8 +170,6 @@ class GaitGenome:
 
     def decode(self, genes: Sequence[float] | np.ndarray) -> tuple[GaitTable, float]:
         """Decode into a :class:`~hormodular.controller.GaitTable` and a frequency in Hz."""
-        from hormodular.controller import GaitParameters, GaitTable
-
         rows, frequency = self.decode_parameters(genes)
         entries = {
             row.module_id: GaitParameters(

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hormodular.controller import GaitParameters, GaitTable
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.rundir import BEST_FILE, read_history, read_state
 from hormodular.fileio import atomic_output_path
@@ -18,7 +19,6 @@ def best_trajectory(run_dir: Path) -> np.ndarray | None:
 
     Returns ``None`` when the run has no best individual yet or the simulation failed.
     """
-    from hormodular.controller import GaitParameters, GaitTable
     from hormodular.evolve.fitness import simulate_individual
     from hormodular.evolve.runner import RunSpec
 

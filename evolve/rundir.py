@@ -24,6 +24,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+from hormodular.controller import FrequencyTable, GaitTable
+from hormodular.controller.role_table import role_table_from_gait_table
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.executor import Executor
 from hormodular.evolve.fitness import evaluate_task
@@ -48,8 +50,6 @@ ProgressCallback = Callable[[GenerationRecord], None]
 
 def frequency_table_text(configuration_id: int | None, frequency_hz: float) -> str:
     """Frequency-table text (controller format) with one row for the configuration."""
-    from hormodular.controller import FrequencyTable
-
     table = FrequencyTable(
         entries={0 if configuration_id is None else configuration_id: frequency_hz}
     )
@@ -74,9 +74,6 @@ def write_run_files(out_dir: Path, evolution: Evolution) -> None:
 
 def role_table_text(evolution: Evolution) -> str:
     """The best individual's gait as a role-keyed table (``role-gait-table.txt``)."""
-    from hormodular.controller import GaitTable
-    from hormodular.controller.role_table import role_table_from_gait_table
-
     best = evolution.best
     assert best is not None
     table = role_table_from_gait_table(

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hormodular.cad import layout_for, load_pcb
 from hormodular.errors import HormodularError
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.executor import Executor
@@ -34,6 +35,7 @@ from hormodular.evolve.fitness import (
 )
 from hormodular.evolve.genome import GaitBounds, GaitGenome, thesis_bounds
 from hormodular.evolve.optimizer import OPTIMIZERS, Optimizer, make_optimizer, optimizer_from_state
+from hormodular.robots import load_robot
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -118,16 +120,12 @@ class RunSpec:
         self.load_robot()
         if self.servo != DEFAULT_SERVO or self.pcb is not None:
             # Refuse a servo, board or pair that cannot make a module before any worker
-            # starts (the CAD is only imported for runs that name their hardware).
-            from hormodular.cad import layout_for, load_pcb
-
+            # starts.
             servo = load_run_servo(self.servo, self.pcb)
             layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
 
     def load_robot(self) -> Robot:
         """Load the robot; an unknown name or bad file becomes an EvolveError on ``robot``."""
-        from hormodular.robots import load_robot
-
         try:
             return load_robot(self.robot)
         except HormodularError as error:

@@ -38,6 +38,8 @@ from hormodular.evolve.store import (
     RunStore,
     new_owner_id,
 )
+from hormodular.fileio import write_text_atomic
+from hormodular.sim.viewer import viewer_tree
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -237,8 +239,6 @@ def robot_file_digest(robot_yaml: str) -> str:
 
 def materialise_robot(robot_yaml: str, folder: Path) -> Path:
     """Write a validated robot's YAML to ``folder/upload-<digest>.yaml`` once; return the path."""
-    from hormodular.fileio import write_text_atomic
-
     path = Path(folder) / f"upload-{robot_file_digest(robot_yaml)}.yaml"
     if not path.exists() or path.read_text(encoding="utf-8") != robot_yaml:
         write_text_atomic(path, robot_yaml)
@@ -276,7 +276,6 @@ def best_trajectory(task: EvaluationTask) -> dict[str, Any]:
         :data:`REPLAY_FPS` (the ``sim run --record`` document).
     """
     from hormodular.evolve.fitness import _load_robot, load_run_servo, simulate_task
-    from hormodular.sim.viewer import viewer_tree
 
     episode = simulate_task(task, record_fps=REPLAY_FPS)
     path = np.asarray(episode.trajectory, dtype=float).reshape(-1, 4)

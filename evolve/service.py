@@ -37,6 +37,7 @@ from hormodular.evolve.scheduler import (
     materialise_robot,
 )
 from hormodular.evolve.store import FINAL_STATUSES, RunRecord, RunStore, SqlRunStore
+from hormodular.robots import bundled_robot_names, parse_robot_xml, parse_robot_yaml, robot_to_yaml
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
 
@@ -434,8 +435,6 @@ def _check_budget(body: RunRequest, settings: ServiceSettings) -> None:
 
 def _parse_upload(data: bytes) -> tuple[str, str]:
     """Validate an uploaded robot file; return ``(robot name, normalised YAML)``."""
-    from hormodular.robots import parse_robot_xml, parse_robot_yaml, robot_to_yaml
-
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
@@ -452,7 +451,6 @@ def _create(body: RunRequest, upload: bytes, service: ServiceContext) -> RunReco
     """Validate the request against the engine and store the run (runs in a thread)."""
     from hormodular.evolve.errors import EvolveError
     from hormodular.evolve.runner import RunSpec
-    from hormodular.robots import bundled_robot_names
 
     robot_yaml: str | None = None
     if upload:
@@ -513,8 +511,6 @@ def _api_router() -> APIRouter:
     @router.get("/robots", response_model=list[str])
     def robots() -> list[str]:
         """Bundled robot names a run may use."""
-        from hormodular.robots import bundled_robot_names
-
         return bundled_robot_names()
 
     @router.post(

@@ -11,6 +11,8 @@ import ipaddress
 import logging
 import sys
 
+from hormodular.errors import HormodularError
+
 log = logging.getLogger("hormodular.evolve")
 
 DEFAULT_HOST = "127.0.0.1"
@@ -158,7 +160,6 @@ def main(argv: list[str] | None = None) -> int:
     register_service(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
-    from hormodular.errors import HormodularError
 
     try:
         return int(args.func(args))

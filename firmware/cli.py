@@ -8,7 +8,20 @@ import sys
 from pathlib import Path
 
 from hormodular import argtypes
+from hormodular.controller import (
+    DEFAULT_PROTOCOL,
+    FrequencyTable,
+    ModularRobot,
+    bundled_frequency_table,
+    bundled_gait_tables,
+    discover,
+    load_gait_table,
+    oscillators_for,
+    run_open_loop,
+)
 from hormodular.controller.options import add_protocol_options, check_role_tables
+from hormodular.controller.role_table import bundled_role_library, load_role_tables
+from hormodular.robots import load_robot
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -188,7 +201,6 @@ def _frequency_for(robot: object, gait_source: str, frequency: float | None) -> 
     """The given frequency, or the bundled one of the robot's configuration."""
     if frequency is not None:
         return frequency
-    from hormodular.controller import bundled_frequency_table, discover
     from hormodular.firmware.errors import FirmwareError
 
     discovery = discover(robot, protocol="thesis")  # type: ignore[arg-type]  # the table's key
@@ -212,13 +224,6 @@ def _hormone_tables(args: argparse.Namespace, robot: object) -> tuple[str, objec
         FirmwareError: ``--role-table`` with ``--protocol thesis``.
         ControllerError: ``--role-table`` files none of which is for ``robot``.
     """
-    from hormodular.controller import (
-        DEFAULT_PROTOCOL,
-        FrequencyTable,
-        bundled_frequency_table,
-        bundled_gait_tables,
-    )
-    from hormodular.controller.role_table import bundled_role_library, load_role_tables
     from hormodular.firmware.errors import FirmwareError
 
     protocol = args.protocol or DEFAULT_PROTOCOL
@@ -234,14 +239,7 @@ def _hormone_tables(args: argparse.Namespace, robot: object) -> tuple[str, objec
 
 def run_robot(args: argparse.Namespace) -> int:
     """Drive the robot for ``--time`` s with an open-loop gait or the hormone controller."""
-    from hormodular.controller import (
-        ModularRobot,
-        load_gait_table,
-        oscillators_for,
-        run_open_loop,
-    )
     from hormodular.firmware.serial_robot import SerialRobot
-    from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
     summary: dict[str, object] = {"robot": robot.name, "port": args.port, "seconds": args.time}
@@ -310,9 +308,7 @@ def run_robot(args: argparse.Namespace) -> int:
 
 def run_upload(args: argparse.Namespace) -> int:
     """Upload the gait's oscillators and start the board's autonomous mode."""
-    from hormodular.controller import load_gait_table, oscillators_for
     from hormodular.firmware.serial_robot import OscillatorParameters, SerialRobot
-    from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
     table = load_gait_table(args.gait)

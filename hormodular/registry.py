@@ -1,22 +1,27 @@
 """Where the CLI, ``hormodular build`` and the benchmarks find what each package offers.
 
-Every package declares its entries in a small table, ``hormodular.<package>.entries``
-(``COMMANDS``, ``STAGES``, ``BENCHES``), naming modules by their dotted names; the
-packages are listed in :data:`PACKAGES` in data-flow order. Reading the tables imports
-no command, stage or bench module: a module is imported only when its entry runs
-(:func:`load`). A table or module that does not exist is a :class:`RegistryError` (a
-bug in the package, not in the user's input), never a silently missing entry. A
-module that needs an optional dependency that is not installed raises
+Every package declares its entries in a small table, ``entries.toml`` in its folder
+(``[[command]]``, ``[[stage]]`` and ``[[bench]]`` tables naming modules by their dotted
+names); the packages are listed in :data:`PACKAGES` in data-flow order. Reading the
+tables imports nothing of the packages (not even their ``__init__``, which may need an
+optional extra): a module is imported only when its entry runs (:func:`load`). A table
+or module that does not exist, or a table with an unknown key, is a
+:class:`RegistryError` (a bug in the package, not in the user's input), never a silently
+missing entry. A module that needs an optional dependency that is not installed raises
 :class:`MissingExtraError`, which names the extra to install.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import importlib.util
+import tomllib
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 from hormodular.errors import HormodularError
 
@@ -102,31 +107,68 @@ CORE_BENCHES = (
 )
 
 
+#: The entry types of a table, by the name of their TOML array.
+_KINDS: dict[str, type[Command] | type[Stage] | type[Bench]] = {
+    "command": Command,
+    "stage": Stage,
+    "bench": Bench,
+}
+
+
 @cache
-def _table(package: str) -> ModuleType:
-    name = f"{package}.entries"
+def _table(package: str) -> dict[str, tuple[Any, ...]]:
+    """The entries of ``package``'s ``entries.toml``, by kind.
+
+    Raises:
+        RegistryError: the package or its table does not exist, or the table has a key
+            or kind the registry does not know.
+    """
     try:
-        return importlib.import_module(name)
-    except ModuleNotFoundError as error:
-        if error.name in (package, name):
-            raise RegistryError(f"{name} does not exist", source="hormodular.registry") from None
-        raise
+        spec = importlib.util.find_spec(package)
+    except ModuleNotFoundError:
+        spec = None
+    if spec is None or not spec.submodule_search_locations:
+        raise RegistryError(f"package {package} does not exist", source="hormodular.registry")
+    path = Path(next(iter(spec.submodule_search_locations))) / "entries.toml"
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as error:
+        raise RegistryError(f"cannot read the table: {error}", source=str(path)) from None
+    table: dict[str, tuple[Any, ...]] = {}
+    for kind, rows in raw.items():
+        entry_type = _KINDS.get(kind)
+        if entry_type is None or not isinstance(rows, list):
+            raise RegistryError(f"unknown kind {kind!r}", source=str(path))
+        fields = [f.name for f in dataclasses.fields(entry_type)]
+        required = [
+            f.name for f in dataclasses.fields(entry_type) if f.default is dataclasses.MISSING
+        ]
+        entries = []
+        for row in rows:
+            if not isinstance(row, dict) or set(row) - set(fields) or set(required) - set(row):
+                raise RegistryError(
+                    f"a [[{kind}]] has the keys {', '.join(fields)} ({', '.join(required)} "
+                    f"required), got {row!r}",
+                    source=str(path),
+                )
+            entries.append(entry_type(**row))
+        table[kind] = tuple(entries)
+    return table
 
 
 def commands() -> tuple[Command, ...]:
     """Every command, in the order ``hormodular --help`` lists them."""
-    found = [c for p in PACKAGES for c in getattr(_table(p), "COMMANDS", ())]
-    return (*found, *CORE_COMMANDS)
+    return (*(c for p in PACKAGES for c in _table(p).get("command", ())), *CORE_COMMANDS)
 
 
 def stages() -> tuple[Stage, ...]:
     """Every build stage, in data-flow order (a later stage may read an earlier one's)."""
-    return tuple(s for p in PACKAGES for s in getattr(_table(p), "STAGES", ()))
+    return tuple(s for p in PACKAGES for s in _table(p).get("stage", ()))
 
 
 def benches() -> tuple[Bench, ...]:
     """Every benchmark, package by package."""
-    return (*(b for p in PACKAGES for b in getattr(_table(p), "BENCHES", ())), *CORE_BENCHES)
+    return (*(b for p in PACKAGES for b in _table(p).get("bench", ())), *CORE_BENCHES)
 
 
 def missing_extra(extra: str | None) -> str | None:

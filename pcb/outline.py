@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from hormodular.cad import load_pcb  # the CAD side's board catalogue
+
 #: Copper keeps this far from the board edge (pours included); fab houses ask for 0.2-0.3 mm.
 COPPER_EDGE_CLEARANCE_MM = 0.3
 
@@ -37,8 +39,6 @@ class BoardOutline:
 
 def board_outline() -> BoardOutline:
     """The SkyMega board outline from the CAD PCB description (``hormodular.cad``)."""
-    from hormodular.cad import load_pcb  # the CAD side's board catalogue
-
     pcb = load_pcb(CAD_PCB_NAME)
     return BoardOutline(
         name=pcb.name,

@@ -12,6 +12,13 @@ import math
 import time
 from dataclasses import replace
 
+from hormodular.controller import (
+    FrequencyTable,
+    ModularRobot,
+    discover,
+    oscillators_for,
+    run_open_loop,
+)
 from hormodular.sim.gaits import default_gait
 from hormodular.sim.settings import SimSettings
 
@@ -35,7 +42,6 @@ FIDELITY_SEEDS: tuple[int, ...] = (1, 2, 3)
 
 def bench_oscillators(robot: object) -> list[object]:
     """The open-loop gait a benchmark drives: the thesis gait, else a 60/0/120 wave."""
-    from hormodular.controller import oscillators_for
     from hormodular.sim.gaits import wave_oscillators
 
     name, gait, frequency_hz = default_gait(robot)
@@ -146,7 +152,6 @@ def _bench_one(
     repeats: int = 1,
 ) -> dict[str, object]:
     """The timed runs of one engine (``only``: the oscillators alone, best of ``repeats``)."""
-    from hormodular.controller import FrequencyTable, ModularRobot, discover, run_open_loop
     from hormodular.sim.episode import simulated_robot
 
     sim = simulated_robot(robot, engine=engine, servo=servo, settings=settings)
@@ -397,7 +402,6 @@ def bench_planar(
     controller's ``run_open_loop`` (oscillators evaluated on the fly, a cost both
     engines share).
     """
-    from hormodular.controller import run_open_loop
     from hormodular.sim.bullet import SimulatedRobot
     from hormodular.sim.planar import PlanarRobot
 

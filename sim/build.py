@@ -13,12 +13,12 @@ import json
 from pathlib import Path
 
 from hormodular.build import Artifact
+from hormodular.cad import builtin_servos, load_servo
+from hormodular.robots import bundled_robot_names, load_robot
 
 
 def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     """Write the URDFs and MJCFs and return one artifact per servo folder."""
-    from hormodular.cad import builtin_servos, load_servo
-    from hormodular.robots import bundled_robot_names, load_robot
     from hormodular.sim.errors import SimError
     from hormodular.sim.mjcf import build_mjcf
     from hormodular.sim.urdf import build_urdf
@@ -58,7 +58,6 @@ def _tripod_view(folder: Path) -> Artifact:
     """The replay page of MultiDof-7-tripod walking its default gait (PyBullet)."""
     import warnings
 
-    from hormodular.robots import load_robot
     from hormodular.sim.episode import evaluate_gait
     from hormodular.sim.gaits import default_gait
     from hormodular.sim.recording import DEFAULT_FPS

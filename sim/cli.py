@@ -9,6 +9,13 @@ import math
 from pathlib import Path
 
 from hormodular import argtypes
+from hormodular.cad import load_pcb, load_servo
+from hormodular.controller import discover, load_frequency_table, load_gait_table
+from hormodular.controller.options import add_protocol_options, check_role_tables
+from hormodular.controller.role_table import load_role_tables
+from hormodular.fileio import write_text_atomic
+from hormodular.progress import heartbeat
+from hormodular.robots import load_robot
 from hormodular.sim.episode import ENGINES as ENGINE_NAMES
 
 log = logging.getLogger("hormodular.sim")
@@ -61,7 +68,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     render.add_argument("--width", type=argtypes.pixels, default=320, help="px (320)")
     render.add_argument("--height", type=argtypes.pixels, default=240, help="px (240)")
-    from hormodular.controller.options import add_protocol_options
 
     add_protocol_options(render)
     render.set_defaults(func=_sim_render)
@@ -136,8 +142,6 @@ def _servo(args: argparse.Namespace) -> object:
     """
     import dataclasses
 
-    from hormodular.cad import load_pcb, load_servo
-
     servo = load_servo(args.servo_file if args.servo_file else args.servo)
     board = args.pcb_file.resolve() if args.pcb_file else args.pcb
     if board is None:
@@ -152,8 +156,6 @@ def _episode_inputs(args: argparse.Namespace):
     ``wave`` is ``(A, O, Δφ)`` when ``--wave`` was given: open loop it drives module
     ``i`` with phase ``i·Δφ``; the hormone controller gets it as a table by final ID.
     """
-    from hormodular.controller import discover, load_frequency_table, load_gait_table
-    from hormodular.robots import load_robot
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import default_gait, parse_wave, wave_gait
     from hormodular.sim.settings import SimSettings
@@ -197,7 +199,6 @@ def _episode_inputs(args: argparse.Namespace):
 
 # ----------------------------------------------------------------- commands
 def _urdf_build(args: argparse.Namespace) -> int:
-    from hormodular.robots import load_robot
     from hormodular.sim.errors import SimError
     from hormodular.sim.urdf import build_urdf
     from hormodular.sim.validate import urdf_problems
@@ -215,7 +216,6 @@ def _urdf_build(args: argparse.Namespace) -> int:
 
 
 def _mjcf_build(args: argparse.Namespace) -> int:
-    from hormodular.robots import load_robot
     from hormodular.sim.errors import SimError
     from hormodular.sim.mjcf import build_mjcf
     from hormodular.sim.mujoco_engine import import_mujoco
@@ -265,7 +265,6 @@ def run_episode(args: argparse.Namespace, *, record_fps: float | None = None):
 
 
 def _sim_run(args: argparse.Namespace) -> int:
-    from hormodular.fileio import write_text_atomic
     from hormodular.sim.recording import write_recording
 
     robot, _, episode = run_episode(args, record_fps=args.record_fps if args.record else None)
@@ -303,8 +302,6 @@ def _sim_run(args: argparse.Namespace) -> int:
 
 
 def _sim_render(args: argparse.Namespace) -> int:
-    from hormodular.controller.options import check_role_tables
-    from hormodular.controller.role_table import load_role_tables
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import wave_oscillators
     from hormodular.sim.reconfigure_cli import hormone_protocol
@@ -344,8 +341,6 @@ def _sim_render(args: argparse.Namespace) -> int:
 
 
 def _sim_bench(args: argparse.Namespace) -> int:
-    from hormodular.progress import heartbeat
-    from hormodular.robots import load_robot
     from hormodular.sim.benchmark import bench_engine, bench_planar
 
     robot = load_robot(args.robot)

@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hormodular.controller import ModularRobot, oscillators_for, run_open_loop
+from hormodular.errors import HormodularError
 from hormodular.sim.errors import SimError
 from hormodular.sim.perturb import PerturbedInterface, World
 from hormodular.sim.recording import Recording, RecordingRobot
@@ -166,8 +168,6 @@ def evaluate_gait(
     _check_time(time_s)
     sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings, world=world)
     if controller == "open-loop":
-        from hormodular.controller import oscillators_for, run_open_loop
-
         oscillators = oscillators_for(robot, gait_table, frequency_hz)
 
         def drive(interface) -> tuple[None, None]:
@@ -201,8 +201,6 @@ def evaluate_oscillators(
     For gaits a gait table cannot hold: modules that share a final ID (the middle of a
     snake) get different phases here. ``oscillators[i]`` drives joint ``i``.
     """
-    from hormodular.controller import run_open_loop
-
     _check_time(time_s)
     sim = cached_simulated_robot(robot, engine=engine, servo=servo, settings=settings, world=world)
 
@@ -279,7 +277,6 @@ def _finished(recorder: RecordingRobot, sim: object) -> Recording:
 
 
 def _run_hormone(robot, sim, tables, frequencies, time_s, protocol, use_imu=False):
-    from hormodular.controller import ModularRobot
 
     run = ModularRobot(robot, sim, tables, frequencies, protocol=protocol, use_imu=use_imu).run(
         time_s
@@ -289,6 +286,5 @@ def _run_hormone(robot, sim, tables, frequencies, time_s, protocol, use_imu=Fals
 
 
 def _is_bad_input(error: Exception) -> bool:
-    from hormodular.errors import HormodularError
 
     return isinstance(error, HormodularError | TypeError | KeyError | AttributeError)

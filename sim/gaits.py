@@ -2,6 +2,15 @@
 
 from __future__ import annotations
 
+from hormodular.controller import (
+    CONFIGURATION_NAMES,
+    GaitParameters,
+    GaitTable,
+    SinusoidalOscillator,
+    bundled_frequency_table,
+    bundled_gait_table,
+    discover,
+)
 from hormodular.sim.errors import SimError
 
 
@@ -14,8 +23,6 @@ def wave_gait(robot: object, amplitude_deg: float, offset_deg: float, phase_step
     This is the thesis' snake gait (A 60°, O 0°, Δφ 120°, T 1 s) for any chain. Modules
     that share a final ID get the first one's parameters (a gait table is per ID).
     """
-    from hormodular.controller import GaitParameters, GaitTable, discover
-
     ids = discover(robot, protocol="thesis").ids
     entries = {}
     for index in sorted(ids):
@@ -41,8 +48,6 @@ def wave_oscillators(
 
     Unlike :func:`wave_gait` this works when modules share a final ID (a snake's middle).
     """
-    from hormodular.controller import SinusoidalOscillator
-
     return [
         SinusoidalOscillator(
             float(amplitude_deg),
@@ -69,12 +74,6 @@ def default_gait(robot: object):
     Returns ``(description, gait table, frequency_hz)``; robots other than the thesis
     configurations get the snake gait (A 60°, O 0°, Δφ 120°) at 1 Hz.
     """
-    from hormodular.controller import (
-        CONFIGURATION_NAMES,
-        bundled_frequency_table,
-        bundled_gait_table,
-    )
-
     name = str(robot.name)  # type: ignore[attr-defined]
     for configuration, configuration_name in CONFIGURATION_NAMES.items():
         if configuration_name == name:

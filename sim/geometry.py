@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hormodular.cad import REPYModule, load_pcb, load_servo
 from hormodular.sim.inertia import Inertial
 
 MM = 1e-3
@@ -136,8 +137,6 @@ def geometry_for(servo: object, *, pcb: object | None = None) -> ModuleGeometry:
     Computed once per process per (servo, board): the CAD and mass properties take a
     while and every simulated robot of that servo shares them.
     """
-    from hormodular.cad import REPYModule, load_pcb, load_servo
-
     if isinstance(servo, str):
         servo = load_servo(servo)
     if pcb is None:

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from hormodular.controller import FrequencyTable, ModularRobot, discover
 from hormodular.controller.network import DEFAULT_PROTOCOL, PROTOCOLS
+from hormodular.controller.role_table import bundled_role_library, role_table_from_gait_table
 from hormodular.sim.episode import Episode, _check_time, _episode, simulated_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.settings import SimSettings
@@ -37,9 +39,6 @@ def hormone_tables(
             with the thesis protocol. GaitTableError: ``gait_table`` without one of the
             robot's IDs (general protocol, when re-keying it).
     """
-    from hormodular.controller import FrequencyTable, discover
-    from hormodular.controller.role_table import bundled_role_library, role_table_from_gait_table
-
     if protocol not in PROTOCOLS:
         raise SimError(
             f"unknown protocol {protocol!r}; choose one of {', '.join(PROTOCOLS)}",
@@ -103,7 +102,6 @@ def evaluate_hormone(
             protocol. GaitTableError: a table without one of the robot's IDs (general
             protocol, when re-keying ``gait_table``).
     """
-    from hormodular.controller import ModularRobot
     from hormodular.sim.imu import ImuSimulatedRobot
 
     tables, frequencies = hormone_tables(

@@ -33,6 +33,15 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from hormodular.controller import (
+    CONFIGURATION_NAMES,
+    FrequencyTable,
+    ModularRobot,
+    bundled_frequency_table,
+    bundled_gait_tables,
+    discover,
+)
+from hormodular.controller.role_table import bundled_role_library, known_configurations
 from hormodular.robots import Link, ModuleSpec, Robot
 from hormodular.sim.imu import ImuSimulatedRobot, body_links
 from hormodular.sim.recorder import xy_distance
@@ -278,14 +287,6 @@ def run_scenario(
     """
     import time as wallclock
 
-    from hormodular.controller import (
-        FrequencyTable,
-        ModularRobot,
-        bundled_frequency_table,
-        bundled_gait_tables,
-    )
-    from hormodular.controller.role_table import bundled_role_library
-
     protocol = protocol or scenario.protocol
     noise = imu_noise_deg if imu_noise_deg is not None else scenario.imu_noise_deg
     end_s = float(time_s) if time_s is not None else scenario.time_s
@@ -377,8 +378,6 @@ def _run_phases(sim, controller, robot, mated, events, end_s, protocol):
 
 def _phase_report(controller, missing, robot, members, mated, span, speed, protocol) -> PhaseReport:
     """Compare the live states of the robot's modules with offline discovery."""
-    from hormodular.controller import CONFIGURATION_NAMES, discover
-
     start, stop = span
     alone = sub_robot(robot, members, mated, name=f"{robot.name}@{start:g}s")
     expected = discover(alone, protocol=protocol)
@@ -413,13 +412,11 @@ def _phase_report(controller, missing, robot, members, mated, span, speed, proto
 
 
 def _known_configuration(signature: str | None) -> int | None:
-    from hormodular.controller.role_table import known_configurations
 
     return known_configurations().get(signature) if signature is not None else None
 
 
 def _event_reports(events, phases, changes) -> list[EventReport]:
-    from hormodular.controller import CONFIGURATION_NAMES
 
     by_name = {name: configuration for configuration, name in CONFIGURATION_NAMES.items()}
     reports = []

@@ -18,7 +18,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 from hormodular import argtypes
+from hormodular.controller import DEFAULT_PROTOCOL
 from hormodular.controller.options import add_protocol_options, check_role_tables
+from hormodular.controller.role_table import load_role_tables
+from hormodular.fileio import write_text_atomic
 
 log = logging.getLogger("hormodular.sim")
 
@@ -82,7 +85,6 @@ def hormone_protocol(args: argparse.Namespace) -> str:
     Raises:
         SimError: ``--role-table`` with ``--protocol thesis``.
     """
-    from hormodular.controller import DEFAULT_PROTOCOL
     from hormodular.sim.errors import SimError
 
     protocol = args.protocol or DEFAULT_PROTOCOL
@@ -117,8 +119,6 @@ def sim_run_hormone(args: argparse.Namespace) -> int:
     robot; a robot none of them holds keeps every joint at 0 and reports its signature.
     Thesis protocol: the ``--gait``/``--wave`` table or the robot's default gait.
     """
-    from hormodular.controller.role_table import load_role_tables
-    from hormodular.fileio import write_text_atomic
     from hormodular.sim.cli import _episode_inputs, _json_safe
     from hormodular.sim.hormone_episode import evaluate_hormone
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from hormodular.controller import RobotInterface
+from hormodular.fileio import write_text_atomic
 from hormodular.sim.errors import SimError
 
 FORMAT = "hormodular-recording"
@@ -199,8 +200,6 @@ def _finite_rows(values: np.ndarray) -> np.ndarray:
 # ------------------------------------------------------------------ file format
 def write_recording(path: Path, recording: Recording) -> Path:
     """Write ``recording`` as its version-1 JSON document (atomically)."""
-    from hormodular.fileio import write_text_atomic
-
     text = json.dumps(recording.to_json(), separators=(",", ":"), allow_nan=False)
     return write_text_atomic(path, text + "\n")
 

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hormodular.controller import RobotInterface
+from hormodular.controller import ModularRobot, RobotInterface, oscillators_for, run_open_loop
+from hormodular.fileio import atomic_output_path
 from hormodular.sim.episode import Episode, simulated_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.settings import SimSettings
@@ -89,7 +90,6 @@ def render_episode(
     :func:`hormodular.sim.hormone_episode.hormone_tables` (``gait_table`` may be None
     with the general protocol: the role tables only).
     """
-    from hormodular.controller import ModularRobot, oscillators_for, run_open_loop
     from hormodular.sim.hormone_episode import hormone_tables
 
     out = Path(out)
@@ -141,8 +141,6 @@ def render_episode(
 def _write_frames(frames: list[np.ndarray], out: Path, fps: float) -> None:
     from PIL import Image
 
-    from hormodular.fileio import atomic_output_path
-
     tmp, final = atomic_output_path(out)
     try:
         images = [Image.fromarray(frame) for frame in frames]
@@ -190,8 +188,6 @@ def plot_trajectory(trajectory: np.ndarray, out: Path, *, title: str = "") -> Pa
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from hormodular.fileio import atomic_output_path
 
     data = np.asarray(trajectory, float)
     x, y = data[:, 1] - data[0, 1], data[:, 2] - data[0, 2]

@@ -16,6 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from hormodular.cad import load_servo
+from hormodular.fileio import write_bytes_atomic
+from hormodular.robots import load_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.perturb import PerturbationModel, World
 from hormodular.sim.settings import SimSettings
@@ -52,8 +55,6 @@ _SERVOS: dict[str, object] = {}
 
 def run_job(job: GaitJob) -> float:
     """The job's speed (cm/s; NaN when the physics failed)."""
-    from hormodular.cad import load_servo
-    from hormodular.robots import load_robot
     from hormodular.sim.episode import evaluate_gait, evaluate_oscillators
 
     robot = _loaded(job.robot, load_robot, _ROBOTS)
@@ -134,7 +135,6 @@ def robustness_report(
     if samples < 1:
         raise SimError(f"must be at least 1, got {samples}", field="samples")
     model = model or PerturbationModel()
-    from hormodular.robots import load_robot
 
     n = int(load_robot(base.robot).module_count)  # type: ignore[attr-defined]
     worlds = [model.sample(seed, i, n) for i in range(samples)]
@@ -183,8 +183,6 @@ def plot_report(report: dict[str, object], path: Path, *, title: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from hormodular.fileio import write_bytes_atomic
 
     speeds = [s["speed_cm_s"] for s in report["samples"]]  # type: ignore[index,union-attr]
     speeds = [s for s in speeds if s is not None and math.isfinite(s)]

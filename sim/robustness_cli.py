@@ -9,6 +9,8 @@ from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
+from hormodular.progress import progress
+
 
 def register_robustness(sim_sub: argparse._SubParsersAction, add_episode_options: Callable) -> None:
     """Add ``sim robustness`` (episode options as ``sim run``)."""
@@ -28,7 +30,6 @@ def register_robustness(sim_sub: argparse._SubParsersAction, add_episode_options
 
 
 def _sim_robustness(args: argparse.Namespace) -> int:
-    from hormodular.progress import progress
     from hormodular.sim.cli import _episode_inputs, _json_safe
     from hormodular.sim.errors import SimError
     from hormodular.sim.gaits import wave_oscillators

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hormodular.fileio import write_text_atomic
 from hormodular.sim.errors import SimError
 from hormodular.sim.recording import Recording
 
@@ -126,8 +127,6 @@ def write_viewer_page(
     viewer script and style, ``replay.js`` with the data). Classic scripts only, so the
     page works from ``file://`` as well as from any web server.
     """
-    from hormodular.fileio import write_text_atomic
-
     check_recording_fits(model, recording, source=str(out_dir))
     out_dir = Path(out_dir)
     assets = out_dir / "assets"

@@ -7,6 +7,8 @@ import json
 from collections.abc import Callable
 from pathlib import Path
 
+from hormodular.robots import load_robot
+
 
 def register_view(
     sim_sub: argparse._SubParsersAction, add_episode_options: Callable[..., None]
@@ -26,7 +28,6 @@ def register_view(
 
 
 def _sim_view(args: argparse.Namespace) -> int:
-    from hormodular.robots import load_robot
     from hormodular.sim.cli import _servo as servo_of
     from hormodular.sim.cli import run_episode
     from hormodular.sim.errors import SimError

@@ -64,7 +64,25 @@ def test_a_wrong_module_name_is_an_error_not_a_missing_command(
     assert "module hormodular.robots.clii does not exist" in capsys.readouterr().err
     monkeypatch.setattr(registry, "PACKAGES", ("hormodular.robotz",))
     assert main(["--version"]) == 2
-    assert "hormodular.robotz.entries does not exist" in capsys.readouterr().err
+    assert "package hormodular.robotz does not exist" in capsys.readouterr().err
+
+
+def test_a_table_with_an_unknown_key_is_an_error(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    package = tmp_path / "fakepkg_xyz"
+    package.mkdir()
+    (package / "__init__.py").write_text("raise RuntimeError('the table is read, not imported')\n")
+    (package / "entries.toml").write_text('[[command]]\nname = "x"\nmodul = "y"\n')
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(registry.RegistryError, match=r"a \[\[command\]\] has the keys"):
+        registry._table("fakepkg_xyz")
+    (package / "entries.toml").write_text(
+        '[[command]]\nname = "x"\nmodule = "fakepkg_xyz.cli"\nhelp = "h"\n'
+    )
+    registry._table.cache_clear()
+    assert registry._table("fakepkg_xyz")["command"][0].module == "fakepkg_xyz.cli"
+    registry._table.cache_clear()
 
 
 def test_a_missing_extra_names_the_extra_in_one_line(
