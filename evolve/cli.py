@@ -13,7 +13,7 @@ from typing import Any
 from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
-from hormodular.evolve.servicecli import register_service
+from hormodular.evolve.service.cli import register_service
 from hormodular.progress import progress
 
 

@@ -98,6 +98,8 @@ class Bench:
 
 #: The core package's own entries.
 CORE_COMMANDS = (Command("build", "hormodular.buildcli", "regenerate every artifact from source"),)
+#: The JSON Schemas of the input files come first: later stages may check against them.
+CORE_STAGES = (Stage("schemas", "hormodular.schemabuild", extra="sim"),)  # run spec: evolve
 CORE_BENCHES = (
     Bench(
         "startup",
@@ -163,7 +165,7 @@ def commands() -> tuple[Command, ...]:
 
 def stages() -> tuple[Stage, ...]:
     """Every build stage, in data-flow order (a later stage may read an earlier one's)."""
-    return tuple(s for p in PACKAGES for s in _table(p).get("stage", ()))
+    return (*CORE_STAGES, *(s for p in PACKAGES for s in _table(p).get("stage", ())))
 
 
 def benches() -> tuple[Bench, ...]:

@@ -28,11 +28,13 @@ def link_tree(target: Path) -> None:
     ]
     top = target / "hormodular"
     top.mkdir()
-    for source in (ROOT / mapping["hormodular"]).glob("*.py"):
-        (top / source.name).symlink_to(source)
+    for source in (ROOT / mapping["hormodular"]).iterdir():
+        if source.suffix == ".py" or (source / "__init__.py").is_file():
+            (top / source.name).symlink_to(source)
     for package, folder in mapping.items():
-        if package != "hormodular":
-            (target / package.replace(".", "/")).symlink_to(ROOT / folder)
+        link = target / package.replace(".", "/")
+        if not link.exists():  # a subpackage inside a linked folder is there already
+            link.symlink_to(ROOT / folder)
 
 
 def main(argv: list[str]) -> int:

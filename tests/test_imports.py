@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: (file, imported module) -> why the import stays inside its function.
 LAZY = {
-    ("evolve/scheduler.py", "hormodular.sim"): "a worker pre-imports the simulator at start-up",
+    ("evolve/executor.py", "hormodular.sim"): "a worker pre-imports the simulator at start-up",
 }
 
 

@@ -33,8 +33,8 @@ def register_service(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--db",
         metavar="URL",
-        help="sqlite:///PATH or postgresql://USER@HOST:PORT/DB "
-        "(default: SQLite under the user data directory)",
+        help="sqlite:///PATH, postgresql://USER@HOST:PORT/DB or memory:// (nothing is kept "
+        "after the service ends; default: SQLite under the user data directory)",
     )
     parser.add_argument("--executor", choices=("local", "ray"), default="local")
     parser.add_argument("--ray-address", metavar="ADDR", help="Ray cluster (HOST:PORT or auto)")
@@ -79,8 +79,9 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
     Raises:
         ServiceError: naming the option at fault.
     """
-    from hormodular.evolve.service import ServiceError, ServiceSettings
-    from hormodular.evolve.store import default_database_url, normalise_database_url
+    from hormodular.evolve.service.app import ServiceError, ServiceSettings
+    from hormodular.evolve.service.memstore import MEMORY_URL
+    from hormodular.evolve.service.sqlstore import default_database_url, normalise_database_url
 
     if not is_loopback(args.host) and not args.token:
         raise ServiceError(
@@ -98,7 +99,8 @@ def settings_from_args(args: argparse.Namespace):  # -> ServiceSettings (import 
     if args.ray_address and args.executor != "ray":
         raise ServiceError("only meaningful with --executor ray", field="--ray-address")
     db_url = args.db or default_database_url()
-    normalise_database_url(db_url)
+    if db_url != MEMORY_URL:
+        normalise_database_url(db_url)
     extra = {}
     if args.max_budget is not None:
         if args.max_budget <= 0:
@@ -126,7 +128,7 @@ def serve(args: argparse.Namespace) -> int:
 
     import uvicorn
 
-    from hormodular.evolve.service import ServiceError, create_app
+    from hormodular.evolve.service.app import ServiceError, create_app
 
     family = socket.AF_INET6 if ":" in args.host else socket.AF_INET
     # proto=IPPROTO_TCP matters: asyncio only turns Nagle off (TCP_NODELAY) on sockets that
@@ -155,7 +157,7 @@ def serve(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m hormodular.evolve.servicecli serve ...``: the same command, standalone."""
+    """``python -m hormodular.evolve.service.cli serve ...``: the same command, standalone."""
     parser = argparse.ArgumentParser(prog="hormodular evolve")
     register_service(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(argv)
