@@ -30,7 +30,7 @@ def render(report: BomReport, fmt: str) -> str:
 
 
 def render_json(report: BomReport) -> str:
-    """One JSON object (issue #10 schema) and a newline."""
+    """One JSON object (the report document of docs/bom.md) and a newline."""
     return json.dumps(report.to_json(), indent=2) + "\n"
 
 

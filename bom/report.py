@@ -51,7 +51,7 @@ class BomReport:
         raise KeyError(name)
 
     def to_json(self) -> dict[str, Any]:
-        """The issue #10 JSON schema, plus ``notes`` explaining the pricing model."""
+        """The report as the JSON document of docs/bom.md, with ``notes`` on the pricing model."""
         return {
             "robot": self.robot,
             "servo": self.servo,

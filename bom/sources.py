@@ -84,7 +84,7 @@ def servo_name(servo: str) -> str:
 def cad_facts_from_parts(
     data: Mapping[str, Any], *, servo: str, source: str, servo_source: str | None = None
 ) -> CadFacts:
-    """:class:`CadFacts` from a ``parts.json`` mapping (issue #3 schema).
+    """:class:`CadFacts` from a ``parts.json`` mapping (as ``hormodular cad build`` writes it).
 
     ``servo_source`` is where the servo is described (its name or file; default ``servo``).
     """

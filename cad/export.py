@@ -1,6 +1,6 @@
 """Writing a module's printable files: STLs, collision pieces, assembly and parts.json.
 
-``parts.json`` (schema of issue #3, plus extra keys)::
+``parts.json`` (the schema docs/cad.md documents)::
 
     {"servo", "pcb",
      "parts": [{"name": "lower" | "upper-<horn>", "file", "volume_mm3", "mass_g",

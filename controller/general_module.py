@@ -1,4 +1,4 @@
-"""The homogeneous module controller of the general protocol (issue 11).
+"""The homogeneous module controller of the general protocol (docs/hormones.md).
 
 One hormone kind does the work: every period each module sends, on each connector, a
 *tree* hormone with its own orientation and the branches it heard on its other

@@ -21,7 +21,7 @@ from hormodular.controller.thesis_module import ROLE_HEAD, Module, ModuleState
 from hormodular.robots import Link, Robot
 
 PROTOCOLS: tuple[str, ...] = ("thesis", "general")
-#: The protocol of every function and command that does not say otherwise (issue 11).
+#: The protocol of every function and command that does not say otherwise.
 DEFAULT_PROTOCOL = "general"
 
 

@@ -126,7 +126,7 @@ class GaitGenome:
         """Genome of ``robot`` keyed by the final IDs its modules discover (``protocol``).
 
         The thesis protocol by default, although the controller's default is the general
-        one: its final IDs are the keys of ``gait-table.txt`` (issue 6) and give the
+        one: its final IDs are the keys of ``gait-table.txt`` (the evolve run folder) and give the
         thesis' gene layout; the general protocol reads the same gait re-keyed by role
         (``role-gait-table.txt``).
         """

@@ -39,7 +39,7 @@ HISTORY_FILE = "history.jsonl"
 GAIT_TABLE_FILE = "gait-table.txt"
 FREQUENCY_FILE = "frequency.txt"
 BEST_FILE = "best.json"
-#: The best gait re-keyed by general-protocol role ID (issue 11): a table the hormone
+#: The best gait re-keyed by general-protocol role ID (docs/hormones.md): a table the hormone
 #: controller finds by configuration signature, for any robot, with no code change.
 ROLE_TABLE_FILE = "role-gait-table.txt"
 #: Held (flock) by the one process writing the folder: ``run`` or ``resume``.

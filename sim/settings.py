@@ -15,13 +15,9 @@ from hormodular.sim.errors import SimError
 class SimSettings:
     """How an episode is simulated. SI units.
 
-    The defaults are the *fast* settings measured in ``docs/performance.md``: a 4 ms
-    step (1/250 s, inside PyBullet's 1/240 s; a 20 ms controller step is exactly 5
-    physics steps), 100 solver iterations (at 4 ms, 30-70 left MultiDof-11-2's thesis
-    gait 16-23 % fast; 100 iterations at 4 ms cost less than 30 at 2 ms), contact
-    points kept up to 2 mm apart, and the bolted halves merged into one body where that
-    is exact. :meth:`accurate` (1 kHz, 100 iterations run to PyBullet's 1e-7 residual,
-    separate links, 2 cm contacts) is the reference of the fidelity check.
+    The defaults are the *fast* settings; :meth:`accurate` is the reference of the
+    fidelity check. Why each default is what it is, with the measurements, is in
+    docs/performance.md ("Why the defaults").
 
     Attributes:
         time_step_s: fixed PyBullet step (s), at most 1/240.
@@ -29,10 +25,7 @@ class SimSettings:
         planar_solver_iterations: pymunk solver iterations per step.
         solver_iterations: constraint-solver iterations per step.
         solver_residual_threshold: the solver stops iterating once no constraint's
-            velocity correction exceeds this (m/s; PyBullet's default 1e-7). 1e-4 lets a
-            robot at rest stop after a few iterations instead of all of them (3-5x
-            faster lying still, as during the settle and for gaits that do not move)
-            and passes the fidelity check (docs/performance.md).
+            velocity correction exceeds this (m/s; PyBullet's default 1e-7).
         friction: Coulomb friction coefficient between robot and ground.
         drop_height_m: gap between the robot's lowest point and the ground at release.
         settle_s: time the robot is left to settle (joints at 0) before timing starts.
@@ -41,24 +34,15 @@ class SimSettings:
             to the servo's no-load speed (8.3 in the original OpenMR servo controller).
         servo_deadband_deg: errors smaller than this are not corrected (0 = off).
         merge_fixed_links: merge the bolted halves of neighbouring modules into one body
-            (PyBullet only): half the bodies, about twice the speed. Done only when a
-            sweep of every hinge proves that the link pairs a merged body stops
-            checking never touch (``hormodular.sim.merging``); otherwise the robot is
-            simulated with separate links.
+            (PyBullet only), where a sweep of every hinge proves the link pairs a merged
+            body stops checking never touch (``hormodular.sim.merging``).
         collision: ``"pieces"`` (the CAD's convex pieces, as in the URDF files) or
-            ``"hull"`` (one convex hull per half: fewer contacts, but it bulges into
-            side-mounted neighbours; measured wrong for them, so not the default).
+            ``"hull"`` (one convex hull per half).
         contact_breaking_threshold_m: contact points farther apart than this are dropped
-            (PyBullet's default 0.02 m keeps up to 2 cm-distant points as constraints:
-            several times the contacts, slower for the same gait speeds). The value
-            moved MultiDof-11-2's speeds at 4 ms by a few per cent; the iteration count
-            is what decides the fidelity check (docs/performance.md).
-        mujoco_time_step_s: fixed MuJoCo step (s; the implicitfast integrator). 4 ms
-            agrees with 0.5-1 ms (docs/performance.md).
+            (PyBullet's default 0.02 m).
+        mujoco_time_step_s: fixed MuJoCo step (s; the implicitfast integrator).
         mujoco_iterations: MuJoCo constraint-solver (Newton) iterations per step, at most.
         mujoco_tolerance: MuJoCo's solver stops once the cost improves by less than this.
-            1e-8 gives the same speeds as 1e-10 and costs no more; 1e-6 (10 iterations)
-            left MultiDof-11-2's 60/0/120 wave 34 % fast (docs/performance.md).
         mujoco_cone: MuJoCo's friction cone, ``"pyramidal"`` (as PyBullet's) or
             ``"elliptic"``.
         mujoco_noslip_iterations: MuJoCo's extra no-slip iterations (0 = off).

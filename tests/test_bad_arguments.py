@@ -1,7 +1,7 @@
 """Bad numbers and missing files on every command: exit status 2 and one clear line.
 
 Each case failed with a traceback, ran forever or wrote a useless file before the
-command-line converters of :mod:`hormodular.argtypes` (issue 22).
+command-line converters of :mod:`hormodular.argtypes`.
 """
 
 from __future__ import annotations

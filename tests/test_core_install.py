@@ -9,6 +9,7 @@ says in one line which extra to install.
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 import venv
@@ -17,6 +18,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+#: What the wheel is not built from.
+SKIP = (".git", ".venv", "build", "*.egg-info", "__pycache__", ".pytest_cache", ".ruff_cache")
 
 #: The thesis protocol on the tripod (reference digest): the legs' final IDs, the
 #: head and configuration 1.
@@ -55,9 +58,13 @@ def _cobs_decode(block: bytes) -> bytes:
 def core_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A fresh venv with the wheel and the core dependencies only."""
     tmp = tmp_path_factory.mktemp("core")
+    # Build from a copy: setuptools writes build/ next to the sources, and the
+    # checkout's build/ holds the artifacts.
+    source = tmp / "source"
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(*SKIP))
     wheels = tmp / "wheels"
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels), str(ROOT)],
+        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels), str(source)],
         check=True,
     )
     (wheel,) = wheels.glob("hormodular-*.whl")

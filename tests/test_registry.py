@@ -36,7 +36,8 @@ def test_every_stage_and_bench_module_has_its_function() -> None:
     for bench in registry.benches():
         assert callable(importlib.import_module(bench.module).main), bench
     names = [s.name for s in registry.stages()]
-    assert names[:2] == ["robots", "controller"] and names.index("pcb") < names.index("bom")
+    assert names[:3] == ["schemas", "robots", "controller"]
+    assert names.index("pcb") < names.index("bom")
 
 
 def test_help_imports_no_command_module() -> None:

@@ -315,7 +315,7 @@ items:
     thesis_price: "1.06"
     prices: [{min_quantity: 1, unit_price: "1.06"}]
 
-  # --- parts the generated board adds to appendix A (issue 23: protection, bulk,
+  # --- parts the generated board adds to appendix A (docs/pcb.md: protection, bulk,
   # decoupling, series resistors). Not in the thesis: estimated 2026 single-unit
   # distributor prices, not quotes.
   fuse-5a-1206:

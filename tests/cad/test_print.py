@@ -2,7 +2,7 @@
 
 Slicing tests need PrusaSlicer (Debian ``prusa-slicer``, installed by
 scripts/install-system-deps.sh) and are marked slow. Expected grams and hours come
-from hand measurements in PrusaSlicer 2.5.0 (issue #14), not from our output.
+from hand measurements in PrusaSlicer 2.5.0 (below), not from our output.
 """
 
 from __future__ import annotations
@@ -44,9 +44,9 @@ PLATE_KEYS = {"file", "gcode", "parts", "filament_g", "filament_m", "print_time_
 PART_KEYS = {"name", "count", "filament_g", "print_time_s"}
 TOTAL_KEYS = {"filament_g", "filament_m", "print_time_s", "plates"}
 
-# Hand measurements (issue #14): PrusaSlicer 2.5.0, 0.4 mm nozzle, 0.2 mm layers,
+# Hand measurements: PrusaSlicer 2.5.0, 0.4 mm nozzle, 0.2 mm layers,
 # 3 perimeters, 20 % infill, PLA 1.24 g/cm³, no supports. Grams were read to 0.1 g and
-# times to the minute in PrusaSlicer's GUI; the settings the issue does not state
+# times to the minute in PrusaSlicer's GUI; the settings not stated here
 # (skirt, fill pattern, speeds) were its defaults, as in our profile. ±3 % on grams
 # (±0.8 g) covers one loop of skirt more or less and the GUI's rounding; ±5 % on time
 # (±9 min) covers the G-code flavour's machine limits, which the estimate depends on.
@@ -256,7 +256,7 @@ def test_every_part_slices_and_says_why_it_needs_support(sliced_parts):
 SOLID_SG90_UPPERS = pytest.mark.xfail(
     strict=True,
     reason="SG90 upper walls (2.7 mm) are all perimeters: the slicer weighs ~99 % solid, "
-    "the CAD estimate assumes 75 % (issue #14 report)",
+    "the CAD estimate assumes 75 % (docs/print.md)",
 )
 
 

@@ -159,7 +159,7 @@ def test_thesis_configurations_same_roles_and_gaits(name: str) -> None:
         assert table.lookup(b.role_id) == by_id.lookup(a.id)
 
 
-#: Top-level keys of ``discover --json`` under the general protocol (issue 11's schema).
+#: Top-level keys of ``discover --json`` under the general protocol (docs/hormones.md).
 GENERAL_JSON_KEYS = ["robot", "protocol", "configuration_id", "periods", "signature", "modules"]
 
 
