@@ -39,7 +39,7 @@ PACKAGES: tuple[str, ...] = (
 )
 
 #: Optional extras (``pip install 'hormodular[EXTRA]'``) and a module each one installs;
-#: the core install (numpy, PyYAML, pydantic, rich, platformdirs, cobs) needs none.
+#: the core install (numpy, PyYAML, pydantic, rich, platformdirs, cobs, lxml) needs none.
 EXTRAS: dict[str, tuple[str, ...]] = {
     "plot": ("matplotlib", "PIL"),
     "cad": ("manifold3d", "trimesh", "scipy", "matplotlib"),

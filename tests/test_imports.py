@@ -21,9 +21,13 @@ LAZY = {
 
 
 def _packages() -> dict[str, str]:
-    """Folder -> package name, from pyproject's package-dir map."""
+    """Folder -> top-level package name (a subpackage belongs to its package)."""
     mapping = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
-    return {folder: package for package, folder in mapping["package-dir"].items()}
+    return {
+        folder: package
+        for package, folder in mapping["package-dir"].items()
+        if package.count(".") <= 1
+    }
 
 
 def _owner(module: str, packages: set[str]) -> str | None:
