@@ -12,7 +12,6 @@ import json
 import shutil
 import subprocess
 import sys
-import venv
 from pathlib import Path
 
 import pytest
@@ -56,21 +55,21 @@ def _cobs_decode(block: bytes) -> bytes:
 
 @pytest.fixture(scope="module")
 def core_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A fresh venv with the wheel and the core dependencies only."""
+    """A fresh venv with the wheel and the core dependencies only (uv: pip's work, faster)."""
     tmp = tmp_path_factory.mktemp("core")
     # Build from a copy: setuptools writes build/ next to the sources, and the
     # checkout's build/ holds the artifacts.
     source = tmp / "source"
     shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(*SKIP))
+    uv = Path(sys.executable).with_name("uv")
     wheels = tmp / "wheels"
-    subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(wheels), str(source)],
-        check=True,
-    )
+    subprocess.run([uv, "build", "-q", "--wheel", "--out-dir", wheels, source], check=True)
     (wheel,) = wheels.glob("hormodular-*.whl")
     target = tmp / "venv"
-    venv.create(target, with_pip=True)
-    subprocess.run([target / "bin" / "pip", "install", "-q", str(wheel)], check=True)
+    subprocess.run([uv, "venv", "-q", "--seed", "--python", sys.executable, target], check=True)
+    subprocess.run(
+        [uv, "pip", "install", "-q", "--python", target / "bin" / "python", wheel], check=True
+    )
     return target
 
 
