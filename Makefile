@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: all system venv build test lint lint-imports format check-size check-lock lock clean
+.PHONY: all system venv build test lint lint-imports typecheck format check-size check-lock lock clean
 
 all: system venv build
 
@@ -30,6 +30,11 @@ build: venv
 lint: venv lint-imports
 	$(BIN)/python -m ruff check .
 	$(BIN)/python -m ruff format --check .
+	$(BIN)/python scripts/typecheck.py
+
+# mypy alone (strict for the core; see [tool.mypy] in pyproject.toml); cached in .mypy_cache
+typecheck: venv
+	$(BIN)/python scripts/typecheck.py
 
 # The import contracts of pyproject.toml ([tool.importlinter]).
 lint-imports: venv

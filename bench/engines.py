@@ -17,6 +17,11 @@ import sys
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hormodular.controller import GaitTable, Oscillator
+    from hormodular.sim.episode import EngineName
 
 from hormodular.controller import OscillatorLimitWarning, load_gait_table, oscillators_for
 from hormodular.fileio import write_json_atomic
@@ -25,7 +30,7 @@ from hormodular.sim.episode import evaluate_oscillators
 from hormodular.sim.gaits import default_gait, wave_oscillators
 
 THESIS_ROBOTS: tuple[str, ...] = ("MultiDof-7-tripod", "MultiDof-9-quad", "MultiDof-11-2")
-COMPARED_ENGINES: tuple[str, str] = ("bullet", "mujoco")
+COMPARED_ENGINES: tuple[EngineName, EngineName] = ("bullet", "mujoco")
 
 
 def _heading_deg(trajectory) -> float:
@@ -34,9 +39,10 @@ def _heading_deg(trajectory) -> float:
     return math.degrees(math.atan2(dy, dx))
 
 
-def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, object, float]]]:
+def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, GaitTable, float]]]:
     """Robot name -> ``(label, gait table, frequency)`` of each run folder's best gait."""
-    gaits: dict[str, list[tuple[str, object, float]]] = {}
+
+    gaits: dict[str, list[tuple[str, GaitTable, float]]] = {}
     for folder in folders:
         state = json.loads((folder / "state.json").read_text(encoding="utf-8"))
         best = json.loads((folder / "best.json").read_text(encoding="utf-8"))
@@ -48,19 +54,19 @@ def _run_gaits(folders: Sequence[Path]) -> dict[str, list[tuple[str, object, flo
 
 
 def compare_engines(
-    robot_name: str, gaits: Sequence[tuple[str, object, float]], *, time_s: float = 30.0
-) -> list[dict[str, object]]:
+    robot_name: str, gaits: Sequence[tuple[str, GaitTable, float]], *, time_s: float = 30.0
+) -> list[dict[str, Any]]:
     """One row per gait: speed and heading in each engine, their ratio and angle."""
     robot = load_robot(robot_name)
     _, thesis_table, thesis_frequency = default_gait(robot)
-    drives = [
+    drives: list[tuple[str, Sequence[Oscillator]]] = [
         ("thesis", oscillators_for(robot, thesis_table, thesis_frequency)),
         ("wave 60,0,120", wave_oscillators(robot, 60.0, 0.0, 120.0, 1.0)),
     ]
     drives += [(label, oscillators_for(robot, table, f)) for label, table, f in gaits]
     rows = []
     for label, oscillators in drives:
-        row: dict[str, object] = {"robot": robot_name, "gait": label}
+        row: dict[str, Any] = {"robot": robot_name, "gait": label}
         for engine in COMPARED_ENGINES:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", OscillatorLimitWarning)
@@ -69,8 +75,8 @@ def compare_engines(
                 )
             row[f"{engine}_cm_s"] = round(episode.speed_cm_s, 3)
             row[f"{engine}_heading_deg"] = round(_heading_deg(episode.trajectory), 1)
-        row["ratio"] = round(row["mujoco_cm_s"] / row["bullet_cm_s"], 3)  # type: ignore[operator]
-        turn = (row["mujoco_heading_deg"] - row["bullet_heading_deg"] + 180.0) % 360.0 - 180.0  # type: ignore[operator]
+        row["ratio"] = round(row["mujoco_cm_s"] / row["bullet_cm_s"], 3)
+        turn = (row["mujoco_heading_deg"] - row["bullet_heading_deg"] + 180.0) % 360.0 - 180.0
         row["heading_difference_deg"] = round(turn, 1)
         rows.append(row)
     return rows
@@ -85,7 +91,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("build/bench/engines.json"))
     args = parser.parse_args(argv)
     extra = _run_gaits(args.run)
-    rows: list[dict[str, object]] = []
+    rows: list[dict[str, Any]] = []
     print("| robot | gait | PyBullet cm/s | MuJoCo cm/s | MuJoCo / PyBullet | headings |")
     print("|---|---|---|---|---|---|")
     for name in args.robots:

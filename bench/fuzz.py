@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import io
 import json
 import signal
@@ -98,8 +99,8 @@ def time_limit(cpu_s: float = TIME_LIMIT_S, wall_s: float = WALL_LIMIT_S) -> Ite
         if main:
             signal.setitimer(signal.ITIMER_PROF, 0)
             signal.setitimer(signal.ITIMER_REAL, 0)
-            for signum, handler in previous.items():
-                signal.signal(signum, handler)
+            for number, handler in previous.items():
+                signal.signal(number, handler)
         timer.cpu_s = time.process_time() - start
 
 
@@ -502,7 +503,7 @@ def check_upload(client: Any, mutant: Mutant, folder: Path) -> tuple[float, bool
 
 
 # -- sim settings (no file: keyword values) ------------------------------------------------
-_ODD_VALUES = st.sampled_from(
+_ODD_VALUES: st.SearchStrategy[Any] = st.sampled_from(
     [float("nan"), float("inf"), -float("inf"), -0.0, 1e30, -1e30, -1, 0, 1, 2**40, 1.5, True,
      None, "", "pieces", "hull", [], {}, (), b"\xff", 10**400]
 )  # fmt: skip
@@ -629,13 +630,13 @@ def fuzz_all(
     few = max(1, examples // 10)
     targets: dict[str, Callable[[], Stats]] = {}
     for fmt in FORMATS:
-        targets[fmt.name] = lambda fmt=fmt: fuzz_format(
-            fmt, examples=examples, derandomize=False, seed=seed
+        targets[fmt.name] = functools.partial(
+            fuzz_format, fmt, examples=examples, derandomize=False, seed=seed
         )
     targets["sim-settings"] = lambda: fuzz_settings(examples=examples, derandomize=False, seed=seed)
     for command in CLI_COMMANDS:
-        targets[f"cli:{command.fmt}"] = lambda command=command: fuzz_cli(
-            command, examples=few, derandomize=False, seed=seed
+        targets[f"cli:{command.fmt}"] = functools.partial(
+            fuzz_cli, command, examples=few, derandomize=False, seed=seed
         )
     targets["service:robot"] = lambda: fuzz_service(examples=few, derandomize=False, seed=seed)
     results = {}

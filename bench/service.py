@@ -30,6 +30,7 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import httpx
 import numpy as np
@@ -102,7 +103,7 @@ def _timed_gets(client: httpx.Client, ids: list[str], count: int) -> tuple[list[
 
 def measure(
     *, runs: int, population: int, generations: int, time_s: float, requests: int, workers: int
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Run the benchmark and return its figures."""
     with tempfile.TemporaryDirectory(prefix="hm-bench-service-") as tmp:
         process, url = start_service(Path(tmp), workers, runs)
@@ -315,7 +316,7 @@ def measure_load(
     interval_s: float = 2.0,
     reconnect_s: float = 10.0,
     warm_up_s: float | None = None,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """``clients`` dashboards poll and stream two running runs for ``seconds``.
 
     Each client polls the run list, a run, its history and its best gait every ``interval_s``

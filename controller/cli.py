@@ -5,13 +5,17 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+from typing import TYPE_CHECKING
 
 from hormodular.robots import load_robot
+
+if TYPE_CHECKING:
+    pass
 
 log = logging.getLogger("hormodular.controller")
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``id`` and ``discover`` to the command line."""
     id_parser = subparsers.add_parser(
         "id",

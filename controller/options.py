@@ -12,6 +12,8 @@ from pathlib import Path
 
 from hormodular.controller.errors import ControllerError
 from hormodular.controller.network import discover
+from hormodular.controller.role_table import RoleGaitTable
+from hormodular.robots import Robot
 
 
 def add_protocol_options(parser: argparse.ArgumentParser) -> None:
@@ -33,7 +35,9 @@ def add_protocol_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def check_role_tables(robot: object, tables: Mapping[str, object], paths: Sequence[Path]) -> None:
+def check_role_tables(
+    robot: Robot, tables: Mapping[str, RoleGaitTable], paths: Sequence[Path]
+) -> None:
     """Refuse ``--role-table`` files none of which is for ``robot``'s configuration.
 
     Without the check the robot silently runs the bundled table (or stands still).
@@ -44,15 +48,15 @@ def check_role_tables(robot: object, tables: Mapping[str, object], paths: Sequen
     """
     if not tables:
         return
-    signature = discover(robot, protocol="general").signature  # type: ignore[arg-type]
+    signature = discover(robot, protocol="general").signature
     if signature in tables:
         return
     given = ", ".join(
-        f"{key}" + (f" ({table.robot})" if getattr(table, "robot", "") else "")
+        f"{key}" + (f" ({table.robot})" if table.robot else "")
         for key, table in sorted(tables.items())
     )
     raise ControllerError(
-        f"no role table for this robot: {robot.name} has signature {signature}, the "  # type: ignore[attr-defined]
+        f"no role table for this robot: {robot.name} has signature {signature}, the "
         f"files hold {given} (an 'evolve run' of this robot writes one, role-gait-table.txt; "
         "or drop --role-table)",
         source=", ".join(map(str, paths)),

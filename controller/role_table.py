@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, TypeAlias
 
 from pydantic import Field
 
@@ -33,6 +33,9 @@ from hormodular.inputs import (
     validate,
 )
 from hormodular.robots import Robot
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
 
 #: The ``# key: value`` header lines a role table may have.
 _HEADER_KEYS = frozenset({"signature", "frequency_hz", "robot", "configuration_id"})
@@ -58,20 +61,19 @@ class RoleGaitTable:
     configuration_id: int | None = None
     source: str | None = field(default=None, compare=False)
 
-    def lookup(self, role_id: str) -> GaitParameters:
-        """Parameters of ``role_id``.
+    def lookup(self, role_id: str | None) -> GaitParameters:
+        """Parameters of ``role_id`` (``None``, a module without a role, is unknown too).
 
         Raises:
             GaitTableError: unknown role (named in the message).
         """
-        try:
+        if role_id is not None and role_id in self.entries:
             return self.entries[role_id]
-        except KeyError:
-            raise GaitTableError(
-                f"no gait parameters for role {role_id} of configuration {self.signature}",
-                source=self.source,
-                field=f"role {role_id}",
-            ) from None
+        raise GaitTableError(
+            f"no gait parameters for role {role_id} of configuration {self.signature}",
+            source=self.source,
+            field=f"role {role_id}",
+        )
 
     def __contains__(self, role_id: object) -> bool:
         return role_id in self.entries
@@ -145,6 +147,13 @@ class RoleGaitTable:
         )
 
 
+#: Every gait table a controller takes: a thesis table, configuration ID -> table, a role
+#: table, or signature -> role table (a role library).
+GaitTables: TypeAlias = (
+    GaitTable | Mapping[int, GaitTable] | RoleGaitTable | Mapping[str, RoleGaitTable]
+)
+
+
 def load_role_gait_table(path: str | os.PathLike[str]) -> RoleGaitTable:
     """Read a role table file.
 
@@ -181,7 +190,7 @@ def load_role_tables(paths: Iterable[str | os.PathLike[str]]) -> dict[str, RoleG
     return tables
 
 
-def table_protocol(gait_table: object) -> str:
+def table_protocol(gait_table: GaitTables) -> ProtocolName:
     """The protocol a gait table is keyed for: ``"thesis"`` or ``"general"``.
 
     A :class:`GaitTable`, or a mapping with ``GaitTable`` values (configuration ID ->

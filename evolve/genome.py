@@ -34,6 +34,7 @@ from hormodular.evolve.errors import EvolveError
 
 if TYPE_CHECKING:
     from hormodular.controller import GaitTable
+    from hormodular.controller.network import ProtocolName
     from hormodular.robots import Robot
 
 
@@ -121,7 +122,7 @@ class GaitGenome:
 
     @classmethod
     def for_robot(
-        cls, robot: Robot, bounds: GaitBounds | None = None, *, protocol: str = "thesis"
+        cls, robot: Robot, bounds: GaitBounds | None = None, *, protocol: ProtocolName = "thesis"
     ) -> GaitGenome:
         """Genome of ``robot`` keyed by the final IDs its modules discover (``protocol``).
 
@@ -149,7 +150,8 @@ class GaitGenome:
             raise EvolveError(f"expected {self.dim} genes, got {values.size}", field="genome")
         if not np.all(np.isfinite(values)):
             raise EvolveError("genes must be finite", field="genome")
-        return np.clip(values, -1.0, 1.0)
+        clipped: np.ndarray = np.clip(values, -1.0, 1.0)
+        return clipped
 
     def decode_parameters(
         self, genes: Sequence[float] | np.ndarray

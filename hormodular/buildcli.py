@@ -7,12 +7,26 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import TypedDict
 
 from hormodular.build import Artifact, available_stages, check_stages, run_stage
 from hormodular.errors import HormodularError
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
+class _ArtifactRow(TypedDict):
+    path: str
+    description: str
+
+
+class _StageRow(TypedDict):
+    """One stage of the ``--json`` summary."""
+
+    stage: str
+    seconds: float
+    artifacts: list[_ArtifactRow]
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``build`` to the command line."""
     parser = subparsers.add_parser("build", help="regenerate every artifact from source")
     parser.add_argument("--out", type=Path, default=Path("build"), help="output folder")
@@ -37,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     check_stages(stages)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
-    summary: list[dict[str, object]] = []
+    summary: list[_StageRow] = []
     for stage in stages:
         start = time.perf_counter()
         artifacts: list[Artifact] = run_stage(stage, out, json_lines=False)
@@ -59,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _print_table(summary: list[dict[str, object]]) -> None:
+def _print_table(summary: list[_StageRow]) -> None:
     from rich.console import Console
     from rich.table import Table
 
@@ -68,6 +82,6 @@ def _print_table(summary: list[dict[str, object]]) -> None:
     table.add_column("artifact")
     table.add_column("what")
     for entry in summary:
-        for artifact in entry["artifacts"]:  # type: ignore[attr-defined]
+        for artifact in entry["artifacts"]:
             table.add_row(str(entry["stage"]), artifact["path"], artifact["description"])
     Console(file=sys.stdout, width=160).print(table)

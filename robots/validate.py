@@ -124,9 +124,9 @@ def build_robot(
     partner: dict[tuple[int, int], tuple[int, int]] = {}
     written_at: dict[tuple[int, int], str] = {}
     kept: list[Link] = []
-    for raw in links:
-        module, remote, where = raw.module, raw.remote_module, raw.where
-        connector, remote_connector = raw.connector, raw.remote_connector
+    for link_raw in links:
+        module, remote, where = link_raw.module, link_raw.remote_module, link_raw.where
+        connector, remote_connector = link_raw.connector, link_raw.remote_connector
         for index, role in ((module, "module"), (remote, "remote_module")):
             if index not in specs:
                 raise RobotFileError(

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
+from typing import TYPE_CHECKING, Any
 
 from hormodular.controller import (
     FrequencyTable,
@@ -21,6 +22,12 @@ from hormodular.controller import (
 )
 from hormodular.sim.gaits import default_gait
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.controller import Oscillator
+    from hormodular.robots import Robot
+    from hormodular.sim.episode import EngineName
+    from hormodular.sim.geometry import ServoChoice
 
 #: Reference gaits of the fidelity check besides the robot's benchmark gait (the thesis
 #: gait, see :func:`bench_oscillators`; a 40/0/90 wave for robots without one):
@@ -40,7 +47,7 @@ FIDELITY_TIME_S = 10.0
 FIDELITY_SEEDS: tuple[int, ...] = (1, 2, 3)
 
 
-def bench_oscillators(robot: object) -> list[object]:
+def bench_oscillators(robot: Robot) -> list[Oscillator]:
     """The open-loop gait a benchmark drives: the thesis gait, else a 60/0/120 wave."""
     from hormodular.sim.gaits import wave_oscillators
 
@@ -66,7 +73,7 @@ def _timed(function, prepare, *, repeats: int = 1) -> tuple[float, float]:
     return best_wall, best_cpu
 
 
-def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float]:
+def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float | None]:
     wall, cpu = times
     return {
         "wall_s": round(wall, 6),
@@ -78,24 +85,24 @@ def _entry(times: tuple[float, float], sim_s: float) -> dict[str, float]:
 
 
 def bench_bullet(
-    robot: object,
+    robot: Robot,
     *,
     time_s: float = 30.0,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Bare / oscillators / controller wall times and the fidelity check (``sim bench``)."""
     return bench_engine(robot, engine="bullet", time_s=time_s, servo=servo, fidelity=fidelity)
 
 
 def bench_engine(
-    robot: object,
+    robot: Robot,
     *,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     time_s: float = 30.0,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     fidelity: bool = True,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """``sim bench`` of a 3-D engine (``"bullet"`` or ``"mujoco"``), one schema for both.
 
     Bare stepping, a replay of precomputed targets, open-loop oscillators and the hormone
@@ -142,15 +149,15 @@ def bench_engine(
 
 
 def _bench_one(
-    robot: object,
-    engine: str,
+    robot: Robot,
+    engine: EngineName,
     settings: SimSettings,
     *,
     time_s: float,
-    servo: object,
+    servo: ServoChoice,
     only: bool = False,
     repeats: int = 1,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """The timed runs of one engine (``only``: the oscillators alone, best of ``repeats``)."""
     from hormodular.sim.episode import simulated_robot
 
@@ -181,7 +188,7 @@ def _bench_one(
 
     oscillator_s = _timed(open_loop, sim.reset, repeats=repeats)
     oscillator_speed = 100 * sim.travelled_distance() / sim.time()
-    result: dict[str, object] = {
+    result: dict[str, Any] = {
         "oscillators": {**_entry(oscillator_s, time_s), "speed_cm_s": round(oscillator_speed, 3)},
         "_sim": sim,
     }
@@ -201,13 +208,13 @@ def _bench_one(
     sim.close()
     iterations = settings.mujoco_iterations if engine == "mujoco" else settings.solver_iterations
     return {
-        "robot": robot.name,  # type: ignore[attr-defined]
+        "robot": robot.name,
         "engine": engine,
         "sim_time_s": time_s,
         "gait": gait_name,
         "time_step_s": dt,
         "solver_iterations": iterations,
-        "merged_links": sim.merged,
+        "merged_links": getattr(sim, "merged", False),  # planar robots merge nothing
         "bare": _entry(bare_s, time_s),
         "replay": _entry(replay_s, time_s),
         "oscillators": result["oscillators"],
@@ -220,7 +227,7 @@ def _bench_one(
 
 
 def mujoco_timers(
-    robot: object, *, servo: object = "futaba3003s", time_s: float = 5.0
+    robot: Robot, *, servo: ServoChoice = "futaba3003s", time_s: float = 5.0
 ) -> dict[str, float]:
     """Microseconds per step in each stage of MuJoCo's pipeline, replaying the gait.
 
@@ -339,12 +346,12 @@ def box_chain_floor(
 
 
 def fidelity_check(
-    robot: object,
+    robot: Robot,
     *,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     time_s: float = FIDELITY_TIME_S,
-    engine: str = "bullet",
-) -> list[dict[str, object]]:
+    engine: EngineName = "bullet",
+) -> list[dict[str, Any]]:
     """Speeds of the reference gaits under the fast defaults and the accurate setting.
 
     Each speed is the mean over the drop jitters of :data:`FIDELITY_SEEDS`; both
@@ -353,7 +360,7 @@ def fidelity_check(
     from hormodular.sim.episode import evaluate_oscillators
     from hormodular.sim.gaits import wave_oscillators
 
-    def mean_speed(oscillators: list[object], settings: SimSettings) -> float:
+    def mean_speed(oscillators: list[Oscillator], settings: SimSettings) -> float:
         speeds = [
             evaluate_oscillators(
                 robot,
@@ -393,8 +400,8 @@ def fidelity_check(
 
 
 def bench_planar(
-    robot: object, *, time_s: float = 30.0, servo: object = "futaba3003s"
-) -> dict[str, object]:
+    robot: Robot, *, time_s: float = 30.0, servo: ServoChoice = "futaba3003s"
+) -> dict[str, Any]:
     """The same gait on the planar and the PyBullet engine, side by side.
 
     Each engine replays the gait's joint targets, computed once beforehand, so the
@@ -412,7 +419,7 @@ def bench_planar(
         [o.value(k * control_step) for o in oscillators]
         for k in range(round(time_s / control_step))
     ]
-    result: dict[str, object] = {"robot": robot.name, "sim_time_s": time_s, "gait": gait_name}  # type: ignore[attr-defined]
+    result: dict[str, Any] = {"robot": robot.name, "sim_time_s": time_s, "gait": gait_name}
     times, open_loop = {}, {}
     for name, factory in (("planar", PlanarRobot), ("bullet", SimulatedRobot)):
         sim = factory(robot, servo=servo)

@@ -16,6 +16,7 @@ import logging
 import math
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hormodular import argtypes
 from hormodular.controller import DEFAULT_PROTOCOL
@@ -23,10 +24,13 @@ from hormodular.controller.options import add_protocol_options, check_role_table
 from hormodular.controller.role_table import load_role_tables
 from hormodular.fileio import write_text_atomic
 
+if TYPE_CHECKING:
+    from hormodular.controller import ProtocolName
+
 log = logging.getLogger("hormodular.sim")
 
 
-def register_beyond(sim_subparsers: argparse._SubParsersAction) -> None:
+def register_beyond(sim_subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add ``sim reconfigure`` and the ``--protocol``/``--imu-noise`` options of ``sim run``."""
     choices = sim_subparsers.choices
     if "reconfigure" in choices:
@@ -79,7 +83,7 @@ def _add_imu_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def hormone_protocol(args: argparse.Namespace) -> str:
+def hormone_protocol(args: argparse.Namespace) -> ProtocolName:
     """The protocol of a ``--controller hormone`` run: ``--protocol``, else general.
 
     Raises:
@@ -267,5 +271,5 @@ def list_scenarios(*, json_output: bool = False) -> int:
         return 0
     for row in rows:
         print(f"{row['name']}: {row['robot']}, {row['time_s']:g} s, {row['events']} event(s)")
-        print(textwrap.indent(textwrap.fill(row["description"], 86), "  "))
+        print(textwrap.indent(textwrap.fill(str(row["description"]), 86), "  "))
     return 0

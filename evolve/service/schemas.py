@@ -9,12 +9,15 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
+#: A run's status as the API reports it (the store's statuses).
+RunStatus = Literal["queued", "running", "done", "failed", "cancelled"]
+
 
 class RunSummary(BaseModel):
     """One run in the list; speeds in cm/s, times in Unix seconds."""
 
     id: str
-    status: Literal["queued", "running", "done", "failed", "cancelled"]
+    status: RunStatus
     robot: str
     optimizer: str
     population: int
