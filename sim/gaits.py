@@ -6,6 +6,8 @@ from typing import TYPE_CHECKING
 
 from hormodular.controller import (
     CONFIGURATION_NAMES,
+    GaitParameters,
+    GaitTable,
     SinusoidalOscillator,
     bundled_frequency_table,
     bundled_gait_table,
@@ -14,7 +16,7 @@ from hormodular.controller import (
 from hormodular.sim.errors import SimError
 
 if TYPE_CHECKING:
-    from hormodular.controller import GaitParameters, GaitTable, Oscillator
+    from hormodular.controller import Oscillator
     from hormodular.robots import Robot
 
 
