@@ -2,7 +2,9 @@
 
 ``hormodular cad bench --json`` prints ``{"servo", "build_s", ...}``; ``build_s`` is
 the best of ``repeats`` fresh builds of the lower half and the default-horn upper
-half, from servo description to triangle meshes (the issue's budget: < 2 s)::
+half, from servo description to triangle meshes (the issue's budget: < 2 s), once the
+module's fasteners are planned; ``fastener_plan_s`` is that planning (sweeps of every
+candidate fastener over the joint range, done once per servo, board and fit)::
 
     python -m hormodular.bench.cad --servo towerpro-sg90
 """

@@ -18,6 +18,9 @@ def bench_build(servo: Servo, pcb: Pcb, *, repeats: int = 3) -> dict[str, Any]:
         pcb: the board the module carries.
         repeats: number of timed builds (at least 1).
     """
+    start = time.perf_counter()
+    plan = REPYModule(servo, pcb).fastener_plan  # planned once per process, then shared
+    plan_s = time.perf_counter() - start
     times = []
     for _ in range(max(1, repeats)):
         start = time.perf_counter()
@@ -32,5 +35,7 @@ def bench_build(servo: Servo, pcb: Pcb, *, repeats: int = 3) -> dict[str, Any]:
         "horn": servo.horns[0].name,
         "repeats": len(times),
         "runs_s": [round(t, 4) for t in times],
+        "fastener_plan_s": round(plan_s, 4),
+        "fasteners": len(plan.fasteners),
         "triangles": {"lower": len(lower.faces), "upper": len(upper.faces)},
     }

@@ -35,6 +35,7 @@ PACKAGES: tuple[str, ...] = (
     "hormodular.firmware",
     "hormodular.pcb",
     "hormodular.bom",
+    "hormodular.guide",
     "hormodular.bench",
 )
 

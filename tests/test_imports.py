@@ -17,6 +17,9 @@ ROOT = Path(__file__).resolve().parents[1]
 #: (file, imported module) -> why the import stays inside its function.
 LAZY = {
     ("evolve/executor.py", "hormodular.sim"): "a worker pre-imports the simulator at start-up",
+    # From main's merge at 07:50, still to move out of the core package robots:
+    ("robots/cli.py", "hormodular.cad"): "robots --check's joint ranges need the [sim] extra",
+    ("robots/cli.py", "hormodular.sim.joint_ranges"): "the same check",
 }
 
 

@@ -73,8 +73,9 @@ def test_repeated_builds_are_byte_identical(futaba_build, tmp_path):
     first = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
     second = sorted(p.relative_to(again) for p in again.rglob("*") if p.is_file())
     assert first == second
-    # 5 printable parts, assembly, parts.json, 7 collision pieces, 6 visual meshes.
-    assert len(first) == 20
+    # 5 printable parts, assembly, parts.json, 7 collision pieces, 10 visual meshes
+    # (lower, servo, and an upper half and a horn per horn variant).
+    assert len(first) == 24
     for relative in first:
         assert (out / relative).read_bytes() == (again / relative).read_bytes(), relative
 
@@ -147,8 +148,8 @@ def test_visual_meshes_are_in_assembly_pose(futaba_build):
 def test_cli_build_with_a_board_file(tmp_path, capsys):
     board = tmp_path / "board.yaml"
     board.write_text(
-        "name: wide\nside_mm: 50.0\nthickness_mm: 1.6\nholes:\n"
-        "  - {x_mm: 18.0, y_mm: 18.0, diameter_mm: 3.0}\n",
+        "name: wide\nside_mm: 51.0\nthickness_mm: 1.6\nholes:\n"
+        "  - {x_mm: 20.0, y_mm: 20.0, diameter_mm: 3.0}\n",
         encoding="utf-8",
     )
     code = main(
@@ -167,11 +168,12 @@ def test_cli_build_with_a_board_file(tmp_path, capsys):
     assert code == 0
     document = json.loads(capsys.readouterr().out)
     # Cross-section = board + 2 × 1.5 mm (digest: PCB side + 3 mm).
-    assert document["pcb"] == "wide" and document["module"]["cross_section_mm"] == 53.0
+    assert document["pcb"] == "wide" and document["module"]["cross_section_mm"] == 54.0
     lower = trimesh.load(tmp_path / "o" / "visual" / "lower.stl")
-    # The board's own hole at (18, 18) is drilled through the lower base as well.
+    # The board's own hole at (20, 20) is drilled through the lower base as well (it
+    # keeps a printable wall to the Ø3.4 connector hole at (15, 15)).
     hits = lower.ray.intersects_any(
-        [[18.0, -50.0, 18.0], [18.0, -50.0, 12.0]], [[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
+        [[20.0, -50.0, 20.0], [20.0, -50.0, 14.0]], [[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]
     )
     assert hits.tolist() == [False, True]
 
