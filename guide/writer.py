@@ -166,7 +166,7 @@ def _robot_arg(robot: str | os.PathLike[str], model: Any, work: Path) -> str:
     return name
 
 
-def _bom(model, robot, servo_arg, work: Path, catalog, plan) -> Any:  # type: ignore[no-untyped-def]
+def _bom(model, robot, servo_arg, work: Path, catalog, plan) -> Any:
 
     report = bom_report(
         os.fspath(robot),
@@ -196,7 +196,7 @@ def _write_gait(model: Any, work: Path) -> tuple[str, str, float]:
     return words, "gait.txt", float(frequency)
 
 
-def _pictures(model, module, servo, pcb, content, work: Path):  # type: ignore[no-untyped-def]
+def _pictures(model, module, servo, pcb, content, work: Path):
     from hormodular.guide import pictures as draw
     from hormodular.guide.page import Pictures
 

@@ -30,6 +30,7 @@ from hormodular.sim.merging import merging_is_exact
 from hormodular.sim.mjcf import ROOT_JOINT, MjcfPhysics, mesh_assets, mjcf_text
 from hormodular.sim.recorder import SteppedEpisode
 from hormodular.sim.settings import SimSettings
+from hormodular.sim.urdf import link_groups, link_name
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -76,14 +77,17 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         mujoco = import_mujoco()
         self._mj = mujoco
         geometry = self._set_up(robot, servo, settings, pcb)
-        # One body per bolted group always; the pairs that skips get explicit contacts
-        # unless the sweep proves they never touch (hormodular.sim.merging).
+        # One body per bolted group (or, with merge_fixed_links off, one per half welded
+        # to its neighbour: the same contacts); the pairs the parent filter skips get
+        # explicit contacts unless the sweep proves they never touch
+        # (hormodular.sim.merging).
         self.merged = merging_is_exact(self.assembly, cached_urdf(self.assembly))
         self.mjcf = mjcf_text(
             self.assembly,
             MjcfPhysics.from_settings(self.settings),
             exact_merge=self.merged,
             with_visuals=with_visuals,
+            merged=self.settings.merge_fixed_links,
         )
         self.model = mujoco.MjModel.from_xml_string(
             self.mjcf, mesh_assets(geometry, with_visuals=with_visuals)
@@ -106,6 +110,7 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._hinges = self.data.qpos[7:]
         self._error = np.zeros(self.joint_count)
         self._clipped = np.zeros(self.joint_count)
+        self.half_bodies = self._half_bodies()
         self._root_body = int(
             model.jnt_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, ROOT_JOINT)]
         )
@@ -116,6 +121,9 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._clip_rad = self.servo.no_load_speed_rad_s / self.servo.p_gain
         self._steps = 0
         self._renderer: Any = None  # a mujoco.Renderer once a frame is drawn
+        #: Full physics state after the drop and settle (taken by the first reset).
+        self._settled: np.ndarray | None = None
+        self._state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
         self.reset()
 
     # -------------------------------------------------------- RobotInterface
@@ -129,14 +137,25 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
     def reset(self) -> None:
         """Initial state, robot dropped and settled with joints at 0; clock 0."""
         mj, model, data, s = self._mj, self.model, self.data, self.settings
+        self._apply_targets(np.zeros(self.joint_count))
+        if self._settled is not None:
+            # The drop and settle are a pure function of the model and settings: restore
+            # their end state (positions, velocities, controls, solver warm start, time)
+            # instead of simulating them again; the next step is the same to the bit.
+            mj.mj_resetData(model, data)
+            mj.mj_setState(model, data, self._settled, self._state_spec)
+            mj.mj_forward(model, data)
+            self._begin_episode()
+            return
         mj.mj_resetData(model, data)
         dx, dy, yaw = s.drop_jitter()
         root = self.assembly.body_origin(self.assembly.root)
         data.qpos[0:3] = root + np.array([dx, dy, s.drop_height_m - self._lowest])
         data.qpos[3:7] = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
-        self._apply_targets(np.zeros(self.joint_count))
         mj.mj_forward(model, data)
         self._step(round(s.settle_s / self._dt))
+        self._settled = np.empty(mj.mj_stateSize(model, self._state_spec))
+        mj.mj_getState(model, data, self._settled, self._state_spec)
         self._begin_episode()
 
     def _measured_rad(self) -> list[float]:
@@ -159,6 +178,35 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         self._mj.mj_kinematics(self.model, self.data)
         self._mj.mj_comPos(self.model, self.data)
         return self.data.subtree_com[self._root_body].copy()
+
+    def _half_bodies(self) -> dict[tuple[int, str], int]:
+        """``(module, half)`` -> MuJoCo body id of the body that half belongs to."""
+        mj, model = self._mj, self.model
+        heads = {
+            body: members[0]
+            for members in link_groups(self.assembly, True).values()
+            for body in members
+        }
+        found = {}
+        for key in self.assembly.bodies():
+            body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, link_name(key))
+            if body < 0:  # merged into the body of its group's head
+                body = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, link_name(heads[key]))
+            found[key] = int(body)
+        return found
+
+    def half_rotations(self, half: str) -> list[np.ndarray]:
+        """(3, 3) world rotation of each module's ``half`` body frame, index = module.
+
+        Body frames are world-aligned in the zero pose (:mod:`hormodular.sim.mjcf`), as
+        the URDF's links, so this is the rotation since the robot file's pose.
+        """
+        self._mj.mj_kinematics(self.model, self.data)
+        xmat = self.data.xmat
+        return [
+            xmat[self.half_bodies[(m.index, half)]].reshape(3, 3).copy()
+            for m in self.assembly.modules
+        ]
 
     def joint_speeds(self) -> list[float]:
         """Joint speeds (rad/s), index = module."""
@@ -208,12 +256,13 @@ class MujocoRobot(SteppedEpisode, RobotInterface):
         error, clipped, left = self._error, self._clipped, count
         while left > 0:
             np.subtract(targets, angles, out=error)
-            np.minimum(error, clip, out=clipped)
-            np.maximum(clipped, -clip, out=clipped)
-            if np.array_equal(error, clipped):
+            # |error| <= clip everywhere (False with a NaN): the clamp is idle.
+            if np.absolute(error, out=clipped).max() <= clip:
                 ctrl[:] = targets
                 mj.mj_step(model, data, nstep=left)
                 break
+            np.minimum(error, clip, out=clipped)
+            np.maximum(clipped, -clip, out=clipped)
             np.add(angles, clipped, out=ctrl)
             mj.mj_step(model, data)
             left -= 1
