@@ -70,7 +70,7 @@ def test_a_failure_midway_leaves_the_old_guide_and_no_temporary_folder(
         (Path(folder) / "lower.stl").write_bytes(b"half a file")
         raise CadError("a part fails its check", source="lower")
 
-    monkeypatch.setattr("hormodular.cad.export.build_parts", failing_build)
+    monkeypatch.setattr("hormodular.guide.writer.build_parts", failing_build)
     status, err = _run(["guide", "MultiDof-7-tripod", "--out", str(out)], capsys)
     assert status == 2 and "lower: a part fails its check" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["guide"]
