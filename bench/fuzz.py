@@ -38,7 +38,21 @@ from hypothesis import seed as hypothesis_seed
 from hypothesis import strategies as st
 
 from hormodular.bench.mutate import Mutant, mutants
+from hormodular.bom.catalog import load_catalog
+from hormodular.bom.errors import BomError
+from hormodular.cad import load_pcb, load_servo
+from hormodular.cad.errors import PcbSpecError, ServoSpecError
+from hormodular.cli import main as cli_main
+from hormodular.controller.errors import GaitTableError
+from hormodular.controller.gait_table import load_frequency_table, load_gait_table
+from hormodular.controller.role_table import load_role_gait_table
 from hormodular.errors import HormodularError
+from hormodular.evolve.service.app import ServiceSettings, create_app
+from hormodular.pcb.circuit import load_circuit
+from hormodular.pcb.errors import PcbError
+from hormodular.robots import CONNECTOR_NAMES, RobotFileError, bundled_robot_names, load_robot
+from hormodular.sim.errors import SimError
+from hormodular.sim.settings import SimSettings
 
 #: The most CPU time an example may take (s); the machine may be shared, so CPU time, not
 #: wall time, tells a hang from a wait for a core.
@@ -139,8 +153,6 @@ def _package_files(package: str, folder: str, suffix: str) -> list[tuple[str, by
 
 def _robot_xml(robot: Any) -> bytes:
     """A robot in the original project's XML format (each link written from both ends)."""
-    from hormodular.robots import CONNECTOR_NAMES
-
     lines = [f'<?xml version="1.0" encoding="UTF-8"?>\n<ModularRobot name="{robot.name}">']
     for module in robot.modules:
         lines += [
@@ -165,7 +177,6 @@ def _robot_yaml_files() -> list[tuple[str, bytes]]:
 
 
 def _robot_xml_files() -> list[tuple[str, bytes]]:
-    from hormodular.robots import bundled_robot_names, load_robot
 
     return [(f"{name}.xml", _robot_xml(load_robot(name))) for name in bundled_robot_names()]
 
@@ -181,59 +192,46 @@ def _board_files() -> list[tuple[str, bytes]]:
 
 
 def _load_robot(path: Path) -> object:
-    from hormodular.robots import load_robot
 
     return load_robot(path)
 
 
 def _load_servo(path: Path) -> object:
-    from hormodular.cad import load_servo
 
     return load_servo(path)
 
 
 def _load_pcb(path: Path) -> object:
-    from hormodular.cad import load_pcb
 
     return load_pcb(path)
 
 
 def _load_catalog(path: Path) -> object:
-    from hormodular.bom.catalog import load_catalog
 
     return load_catalog(path)
 
 
 def _load_circuit(path: Path) -> object:
-    from hormodular.pcb.circuit import load_circuit
 
     return load_circuit(path)
 
 
 def _load_gait_table(path: Path) -> object:
-    from hormodular.controller.gait_table import load_gait_table
 
     return load_gait_table(path)
 
 
 def _load_frequency_table(path: Path) -> object:
-    from hormodular.controller.gait_table import load_frequency_table
 
     return load_frequency_table(path)
 
 
 def _load_role_table(path: Path) -> object:
-    from hormodular.controller.role_table import load_role_gait_table
 
     return load_role_gait_table(path)
 
 
 def _error_classes() -> dict[str, type[HormodularError]]:
-    from hormodular.bom.errors import BomError
-    from hormodular.cad.errors import PcbSpecError, ServoSpecError
-    from hormodular.controller.errors import GaitTableError
-    from hormodular.pcb.errors import PcbError
-    from hormodular.robots import RobotFileError
 
     return {
         "robot": RobotFileError,
@@ -403,12 +401,10 @@ CLI_COMMANDS: tuple[CliCommand, ...] = (
 
 def run_cli(argv: Sequence[str]) -> tuple[int, str]:
     """``hormodular ARGV`` in this process: ``(exit status, stderr)``."""
-    from hormodular.cli import main
-
     stderr = io.StringIO()
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(stderr):
         try:
-            status = main(list(argv))
+            status = cli_main(list(argv))
         except SystemExit as exit_:  # argparse refusing an option
             status = int(exit_.code or 0)
     return status, stderr.getvalue()
@@ -459,8 +455,6 @@ TINY_RUN = {"population": "6", "generations": "2", "time_s": "1.0", "seed": "3"}
 def service_client(folder: Path) -> Iterator[Any]:
     """A TestClient of the evolve service that queues runs and never starts one."""
     from fastapi.testclient import TestClient
-
-    from hormodular.evolve.service.app import ServiceSettings, create_app
 
     folder.mkdir(parents=True, exist_ok=True)
     service = ServiceSettings(
@@ -519,17 +513,12 @@ def settings_strategy() -> st.SearchStrategy[dict[str, Any]]:
     """Keyword arguments of :class:`~hormodular.sim.settings.SimSettings` with odd values."""
     from dataclasses import fields
 
-    from hormodular.sim.settings import SimSettings
-
     names = [f.name for f in fields(SimSettings)]
     return st.dictionaries(st.sampled_from(names), _ODD_VALUES, min_size=1, max_size=4)
 
 
 def check_settings(changes: dict[str, Any]) -> tuple[float, bool, str | None]:
     """``SimSettings(**changes).validated()``: the settings or a SimError, nothing else."""
-    from hormodular.sim.errors import SimError
-    from hormodular.sim.settings import SimSettings
-
     loaded, crash = False, None
     with time_limit() as timer:
         try:

@@ -15,6 +15,7 @@ from typing import Any, Literal, get_args
 import numpy as np
 
 from hormodular.controller.errors import ControllerError
+from hormodular.controller.general_module import GeneralModule
 from hormodular.controller.orientation import Orientation
 from hormodular.controller.thesis_module import ROLE_HEAD, Module, ModuleState
 from hormodular.robots import Link, Robot
@@ -22,7 +23,7 @@ from hormodular.robots import Link, Robot
 #: The hormone protocols: the thesis' (configuration IDs) and the general one (signatures).
 ProtocolName = Literal["thesis", "general"]
 PROTOCOLS: tuple[ProtocolName, ...] = get_args(ProtocolName)
-#: The protocol of every function and command that does not say otherwise (issue 11).
+#: The protocol of every function and command that does not say otherwise.
 DEFAULT_PROTOCOL: ProtocolName = "general"
 
 
@@ -30,12 +31,6 @@ def _module_factory(protocol: ProtocolName) -> Callable[..., Any]:
     if protocol == "thesis":
         return Module
     if protocol == "general":
-        from hormodular.importable import module_exists
-
-        if not module_exists("hormodular.controller.general_module"):
-            raise ControllerError("the general protocol is not available yet", field="protocol")
-        from hormodular.controller.general_module import GeneralModule
-
         return GeneralModule
     raise ControllerError(
         f"unknown protocol {protocol!r}; use one of {', '.join(PROTOCOLS)}", field="protocol"

@@ -14,7 +14,8 @@ from hormodular import argtypes
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.fitness import ENGINES
 from hormodular.evolve.robust import STATISTICS
-from hormodular.importable import module_exists
+from hormodular.evolve.service.cli import register_service
+from hormodular.progress import progress
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -94,10 +95,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     _add_execution(compare)
     compare.set_defaults(func=_compare)
 
-    if module_exists("hormodular.evolve.service.cli"):  # the HTTP service's ``serve`` command
-        from hormodular.evolve.service.cli import register_service
-
-        register_service(commands)
+    register_service(commands)  # the HTTP service's ``serve`` command
 
     parser.set_defaults(func=lambda args: _usage(parser))
 
@@ -147,7 +145,6 @@ def _executor(args: argparse.Namespace) -> Any:
 
 
 def _drive(args: argparse.Namespace, start: Any, total: int, done: int) -> int:
-    from hormodular.progress import progress
 
     with (
         _executor(args) as executor,

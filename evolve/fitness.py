@@ -13,7 +13,12 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from hormodular.cad import load_pcb, load_servo
+from hormodular.controller import GaitParameters, GaitTable
+from hormodular.controller.role_table import RoleGaitTable
 from hormodular.errors import HormodularError
+from hormodular.robots import load_robot
+from hormodular.sim import evaluate_gait
 
 if TYPE_CHECKING:
     from hormodular.cad import Servo
@@ -63,8 +68,6 @@ def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> Servo:
     """
     import dataclasses
 
-    from hormodular.cad import load_pcb, load_servo
-
     loaded = load_servo(servo)
     if pcb is None:
         return loaded
@@ -74,7 +77,6 @@ def load_run_servo(servo: str = DEFAULT_SERVO, pcb: str | None = None) -> Servo:
 
 @functools.lru_cache(maxsize=16)
 def _load_robot(name_or_path: str) -> Robot:
-    from hormodular.robots import load_robot
 
     return load_robot(name_or_path)
 
@@ -109,8 +111,6 @@ def simulate_individual(
         servo, pcb: the modules' servo and board (see :func:`load_run_servo`).
         world: a perturbed world (``hormodular.sim.World``); ``None`` = nominal.
     """
-    from hormodular.controller.role_table import RoleGaitTable
-    from hormodular.sim import evaluate_gait
 
     loaded = _load_robot(robot) if isinstance(robot, str) else robot
     # A role table is walked as the general protocol walks it: the hormone controller,
@@ -168,8 +168,6 @@ def gait_of_rows(
 ) -> GaitTable | RoleGaitTable:
     """The gait of ``(key, A, O, Φ)`` rows: a gait table keyed by final module ID, or with
     ``signature`` a role table keyed by role ID (the general protocol's)."""
-    from hormodular.controller import GaitParameters, GaitTable
-    from hormodular.controller.role_table import RoleGaitTable
 
     entries = {
         key: GaitParameters(amplitude_deg=a, offset_deg=o, phase_deg=p) for key, a, o, p in rows

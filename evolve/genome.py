@@ -35,6 +35,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hormodular.controller import GaitParameters, GaitTable, discover
+from hormodular.controller.role_table import RoleGaitTable
 from hormodular.evolve.errors import EvolveError
 
 if TYPE_CHECKING:
@@ -159,14 +161,13 @@ class GaitGenome:
         """Genome of ``robot`` keyed by the final IDs its modules discover (``protocol``).
 
         The thesis protocol by default, although the controller's default is the general
-        one: its final IDs are the keys of ``gait-table.txt`` (issue 6) and give the
+        one: its final IDs are the keys of ``gait-table.txt`` (the evolve run folder) and give the
         thesis' gene layout; the general protocol reads the same gait re-keyed by role
         (``role-gait-table.txt``).
 
         With ``key="role"`` the general protocol's role IDs key the rows instead (one per
         module) and ``protocol`` is not used.
         """
-        from hormodular.controller import discover
 
         if key == "role":
             general = discover(robot, protocol="general")
@@ -223,7 +224,6 @@ class GaitGenome:
         Raises:
             EvolveError: the genome is keyed by role (see :meth:`decode_role_table`).
         """
-        from hormodular.controller import GaitParameters, GaitTable
 
         if self.key != "id":
             raise EvolveError("a role-keyed genome decodes into a role table", field="key")
@@ -242,8 +242,6 @@ class GaitGenome:
         Raises:
             EvolveError: the genome is keyed by final module ID.
         """
-        from hormodular.controller import GaitParameters
-        from hormodular.controller.role_table import RoleGaitTable
 
         if self.key != "role":
             raise EvolveError("an ID-keyed genome decodes into a gait table", field="key")

@@ -26,6 +26,8 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+from hormodular.controller import FrequencyTable, GaitTable
+from hormodular.controller.role_table import role_table_from_gait_table
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.executor import Executor
 from hormodular.evolve.fitness import evaluate_task
@@ -39,7 +41,7 @@ HISTORY_FILE = "history.jsonl"
 GAIT_TABLE_FILE = "gait-table.txt"
 FREQUENCY_FILE = "frequency.txt"
 BEST_FILE = "best.json"
-#: The best gait re-keyed by general-protocol role ID (issue 11): a table the hormone
+#: The best gait re-keyed by general-protocol role ID (docs/hormones.md): a table the hormone
 #: controller finds by configuration signature, for any robot, with no code change.
 ROLE_TABLE_FILE = "role-gait-table.txt"
 #: Held (flock) by the one process writing the folder: ``run`` or ``resume``.
@@ -50,8 +52,6 @@ ProgressCallback = Callable[[GenerationRecord], None]
 
 def frequency_table_text(configuration_id: int | None, frequency_hz: float) -> str:
     """Frequency-table text (controller format) with one row for the configuration."""
-    from hormodular.controller import FrequencyTable
-
     table = FrequencyTable(
         entries={0 if configuration_id is None else configuration_id: frequency_hz}
     )
@@ -77,9 +77,6 @@ def write_run_files(out_dir: Path, evolution: Evolution) -> None:
 
 def role_table_text(evolution: Evolution) -> str:
     """The best individual's gait as a role-keyed table (``role-gait-table.txt``)."""
-    from hormodular.controller import GaitTable
-    from hormodular.controller.role_table import role_table_from_gait_table
-
     best = evolution.best
     assert best is not None
     if evolution.genome.key == "role":

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import BeforeValidator, Field, ValidationError, model_validator
 
+from hormodular.cad import layout_for, load_pcb
 from hormodular.errors import HormodularError
 from hormodular.evolve.errors import EvolveError
 from hormodular.evolve.executor import Executor
@@ -49,6 +50,7 @@ from hormodular.inputs import (
     problems_of,
     raise_problems,
 )
+from hormodular.robots import load_robot
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -150,9 +152,7 @@ class RunSpec(InputModel):
         self.load_robot()
         if self.servo != DEFAULT_SERVO or self.pcb is not None:
             # Refuse a servo, board or pair that cannot make a module before any worker
-            # starts (the CAD is only imported for runs that name their hardware).
-            from hormodular.cad import layout_for, load_pcb
-
+            # starts.
             servo = load_run_servo(self.servo, self.pcb)
             layout_for(servo, load_pcb(servo.default_pcb))
         self.resolved_bounds  # noqa: B018 - refuses overrides that make no GaitBounds
@@ -160,8 +160,6 @@ class RunSpec(InputModel):
 
     def load_robot(self) -> Robot:
         """Load the robot; an unknown name or bad file becomes an EvolveError on ``robot``."""
-        from hormodular.robots import load_robot
-
         try:
             return load_robot(self.robot)
         except HormodularError as error:

@@ -9,7 +9,20 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from hormodular import argtypes
-from hormodular.controller.cli import add_protocol_options, check_role_tables
+from hormodular.controller import (
+    DEFAULT_PROTOCOL,
+    FrequencyTable,
+    ModularRobot,
+    bundled_frequency_table,
+    bundled_gait_tables,
+    discover,
+    load_gait_table,
+    oscillators_for,
+    run_open_loop,
+)
+from hormodular.controller.options import add_protocol_options, check_role_tables
+from hormodular.controller.role_table import bundled_role_library, load_role_tables
+from hormodular.robots import load_robot
 
 if TYPE_CHECKING:
     from hormodular.controller import FrequencyTable, ProtocolName
@@ -194,7 +207,6 @@ def _frequency_for(robot: Robot, gait_source: str, frequency: float | None) -> f
     """The given frequency, or the bundled one of the robot's configuration."""
     if frequency is not None:
         return frequency
-    from hormodular.controller import bundled_frequency_table, discover
     from hormodular.firmware.errors import FirmwareError
 
     discovery = discover(robot, protocol="thesis")  # the table's key
@@ -220,13 +232,6 @@ def _hormone_tables(
         FirmwareError: ``--role-table`` with ``--protocol thesis``.
         ControllerError: ``--role-table`` files none of which is for ``robot``.
     """
-    from hormodular.controller import (
-        DEFAULT_PROTOCOL,
-        FrequencyTable,
-        bundled_frequency_table,
-        bundled_gait_tables,
-    )
-    from hormodular.controller.role_table import bundled_role_library, load_role_tables
     from hormodular.firmware.errors import FirmwareError
 
     protocol = args.protocol or DEFAULT_PROTOCOL
@@ -242,14 +247,7 @@ def _hormone_tables(
 
 def run_robot(args: argparse.Namespace) -> int:
     """Drive the robot for ``--time`` s with an open-loop gait or the hormone controller."""
-    from hormodular.controller import (
-        ModularRobot,
-        load_gait_table,
-        oscillators_for,
-        run_open_loop,
-    )
     from hormodular.firmware.serial_robot import SerialRobot
-    from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
     summary: dict[str, Any] = {"robot": robot.name, "port": args.port, "seconds": args.time}
@@ -318,9 +316,7 @@ def run_robot(args: argparse.Namespace) -> int:
 
 def run_upload(args: argparse.Namespace) -> int:
     """Upload the gait's oscillators and start the board's autonomous mode."""
-    from hormodular.controller import load_gait_table, oscillators_for
     from hormodular.firmware.serial_robot import OscillatorParameters, SerialRobot
-    from hormodular.robots import load_robot
 
     robot = load_robot(args.robot)
     table = load_gait_table(args.gait)

@@ -12,6 +12,9 @@ import logging
 from pathlib import Path
 
 from hormodular.build import Artifact
+from hormodular.cad.pcb import load_pcb
+from hormodular.cad.printbuild import plan_folder
+from hormodular.cad.servo import load_servo
 
 log = logging.getLogger("hormodular.guide")
 
@@ -22,9 +25,6 @@ GUIDE_SERVO = "futaba3003s"
 
 def build(out: Path, *, json_lines: bool = False) -> list[Artifact]:
     """Write the guide of :data:`GUIDE_ROBOT` into ``out/guide/<robot>/``."""
-    from hormodular.cad.pcb import load_pcb
-    from hormodular.cad.printbuild import plan_folder
-    from hormodular.cad.servo import load_servo
     from hormodular.guide.errors import GuideError
     from hormodular.guide.pdf import find_chromium
     from hormodular.guide.writer import write_guide

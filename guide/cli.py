@@ -6,10 +6,12 @@ import argparse
 import json
 from pathlib import Path
 
+from hormodular.cad.cli import _add_hardware_options, hardware_from_args
+from hormodular.progress import progress
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``guide`` command."""
-    from hormodular.cad.cli import _add_hardware_options
 
     guide = subparsers.add_parser(
         "guide", help="write a robot's build guide (DIR/index.html and DIR/guide.pdf)"
@@ -36,11 +38,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run_guide(args: argparse.Namespace) -> int:
     """Write the guide and say where it is."""
-    from hormodular.cad.cli import hardware_from_args
     from hormodular.guide.errors import GuideError
     from hormodular.guide.page import plural
     from hormodular.guide.writer import write_guide
-    from hormodular.progress import progress
 
     for option, path in (("--print-plan", args.print_plan), ("--catalog", args.catalog)):
         if path is not None and not path.exists():

@@ -18,6 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from hormodular.bom.money import format_money, format_quantity
+from hormodular.bom.render import item_label
+from hormodular.cad.printplan import robot_part_counts
 from hormodular.guide.assembly import AssemblyStep, LinkScrews, link_screws, module_steps
 from hormodular.guide.hardware import Tool, tools_for
 from hormodular.guide.order import Connection, build_order
@@ -185,8 +188,6 @@ def print_summary(
 
 def buy_lines(report: Any) -> tuple[BuyLine, ...]:
     """The BOM's lines for a shopping list; the control board's parts as one line."""
-    from hormodular.bom.money import format_money, format_quantity
-    from hormodular.bom.render import item_label
 
     lines, board = [], []
     for line in report.priced.lines:
@@ -236,8 +237,6 @@ def gather(
     gait: tuple[str, str, float],
 ) -> GuideContent:
     """Collect the guide's content for ``robot`` built from the CAD ``module``."""
-    from hormodular.bom.money import format_money
-    from hormodular.cad.printplan import robot_part_counts
 
     fasteners = module.fasteners()
     root, order = build_order(robot)

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hormodular.controller.orientation import Orientation, relative_orientation
 from hormodular.robots.layout import central_module
 from hormodular.robots.model import Robot
 
@@ -66,7 +67,6 @@ def build_order(robot: Robot) -> tuple[int, tuple[Connection, ...]]:
     Every module but the root appears exactly once as a child, and each connection's
     parent is the root or an earlier connection's child.
     """
-    from hormodular.controller.orientation import Orientation, relative_orientation
 
     specs = {int(m.index): m for m in robot.modules}
     root = central_module(robot)

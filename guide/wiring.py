@@ -12,7 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from hormodular.firmware.emulator import SERVO_PINS
 from hormodular.guide.errors import GuideError
+from hormodular.pcb import load_circuit
 
 #: Servo outputs per board (the firmware's servo timer drives 8 pins).
 SERVOS_PER_BOARD = 8
@@ -72,8 +74,6 @@ def robot_wiring(joint_count: int) -> Wiring:
     Raises:
         GuideError: more joints than the boards can drive (16).
     """
-    from hormodular.firmware.emulator import SERVO_PINS
-    from hormodular.pcb import load_circuit
 
     if joint_count > SERVOS_PER_BOARD * MAX_BOARDS:
         raise GuideError(

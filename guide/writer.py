@@ -16,7 +16,20 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from hormodular.bom.catalog import load_catalog
+from hormodular.bom.render import render
+from hormodular.bom.report import bom_report
+from hormodular.cad import REPYModule
+from hormodular.cad.errors import SlicerError
+from hormodular.cad.export import build_parts
+from hormodular.cad.printplan import print_plan as make_plan
+from hormodular.cad.slicer import find_slicer
+from hormodular.fileio import staged_folder, write_text_atomic
 from hormodular.guide.errors import GuideError
+from hormodular.robots import bundled_robot_names, load_robot
+from hormodular.sim.assembly import assemble
+from hormodular.sim.gaits import default_gait
+from hormodular.sim.geometry import geometry_for
 
 #: Files of the guide's folder, besides the pictures and the CAD/print folders.
 PAGE, PDF, PRINT_PAGE = "index.html", "guide.pdf", ".print.html"
@@ -62,10 +75,8 @@ def write_guide(
         HormodularError: unknown robot or servo, a servo without a price, Chromium
             missing, a print plan of another robot; nothing is written then.
     """
-    from hormodular.bom.catalog import load_catalog
     from hormodular.guide.pdf import find_chromium
     from hormodular.guide.wiring import robot_wiring
-    from hormodular.robots import load_robot
 
     step = on_step or (lambda _text: None)
     model = load_robot(robot)
@@ -78,13 +89,9 @@ def write_guide(
     if plan_document is None and slice_parts:
         slicer = _slicer_or_none()
 
-    from hormodular.fileio import staged_folder
-
     with staged_folder(out) as work:
         robot_arg = _robot_arg(robot, model, work)
         step("CAD parts")
-        from hormodular.cad import REPYModule
-        from hormodular.cad.export import build_parts
 
         module = REPYModule(servo, pcb)
         parts_json = build_parts(servo, pcb, work / "parts", module=module)
@@ -93,7 +100,6 @@ def write_guide(
             shutil.copytree(source if source.is_dir() else source.parent, work / "print")
         elif slicer is not None:
             step("print plan (PrusaSlicer)")
-            from hormodular.cad.printplan import print_plan as make_plan
 
             plan_document = make_plan(robot, servo, pcb, work / "print")
         step("bill of materials")
@@ -105,7 +111,6 @@ def write_guide(
         step("pictures")
         pictures = _pictures(model, module, servo, pcb, content, work)
         step("page and PDF")
-        from hormodular.fileio import write_text_atomic
         from hormodular.guide.page import page_sections, render_page
         from hormodular.guide.pdf import print_to_pdf
 
@@ -126,8 +131,6 @@ def write_guide(
 
 
 def _slicer_or_none() -> Any:
-    from hormodular.cad.errors import SlicerError
-    from hormodular.cad.slicer import find_slicer
 
     try:
         return find_slicer()
@@ -154,7 +157,6 @@ def _read_plan(path: Path, robot: str, servo: str) -> dict[str, Any]:
 
 def _robot_arg(robot: str | os.PathLike[str], model: Any, work: Path) -> str:
     """How the guide's commands name the robot: its bundled name, or a copy of its file."""
-    from hormodular.robots import bundled_robot_names
 
     if os.fspath(robot) in bundled_robot_names():
         return model.name
@@ -165,9 +167,6 @@ def _robot_arg(robot: str | os.PathLike[str], model: Any, work: Path) -> str:
 
 
 def _bom(model, robot, servo_arg, work: Path, catalog, plan) -> Any:
-    from hormodular.bom.render import render
-    from hormodular.bom.report import bom_report
-    from hormodular.fileio import write_text_atomic
 
     report = bom_report(
         os.fspath(robot),
@@ -183,7 +182,6 @@ def _bom(model, robot, servo_arg, work: Path, catalog, plan) -> Any:
 
 def _write_gait(model: Any, work: Path) -> tuple[str, str, float]:
     """Write the robot's default gait table beside the page: (description, file, Hz)."""
-    from hormodular.sim.gaits import default_gait
 
     description, table, frequency = default_gait(model)
     if description.startswith("thesis:"):
@@ -201,8 +199,6 @@ def _write_gait(model: Any, work: Path) -> tuple[str, str, float]:
 def _pictures(model, module, servo, pcb, content, work: Path):
     from hormodular.guide import pictures as draw
     from hormodular.guide.page import Pictures
-    from hormodular.sim.assembly import assemble
-    from hormodular.sim.geometry import geometry_for
 
     folder = work / "img"
     folder.mkdir()

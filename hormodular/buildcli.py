@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import TypedDict
 
-from hormodular.build import Artifact, available_stages, run_stage
+from hormodular.build import Artifact, available_stages, check_stages, run_stage
 from hormodular.errors import HormodularError
 
 
@@ -48,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
                 field="--only",
             )
         stages = [s for s in stages if s in args.only]
+    check_stages(stages)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
     summary: list[_StageRow] = []

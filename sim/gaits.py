@@ -4,10 +4,19 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from hormodular.controller import (
+    CONFIGURATION_NAMES,
+    GaitParameters,
+    GaitTable,
+    SinusoidalOscillator,
+    bundled_frequency_table,
+    bundled_gait_table,
+    discover,
+)
 from hormodular.sim.errors import SimError
 
 if TYPE_CHECKING:
-    from hormodular.controller import GaitParameters, GaitTable, Oscillator
+    from hormodular.controller import Oscillator
     from hormodular.robots import Robot
 
 
@@ -22,8 +31,6 @@ def wave_gait(
     This is the thesis' snake gait (A 60°, O 0°, Δφ 120°, T 1 s) for any chain. Modules
     that share a final ID get the first one's parameters (a gait table is per ID).
     """
-    from hormodular.controller import GaitParameters, GaitTable, discover
-
     ids = discover(robot, protocol="thesis").ids
     entries: dict[int, GaitParameters] = {}
     for index in sorted(ids):
@@ -49,8 +56,6 @@ def wave_oscillators(
 
     Unlike :func:`wave_gait` this works when modules share a final ID (a snake's middle).
     """
-    from hormodular.controller import SinusoidalOscillator
-
     return [
         SinusoidalOscillator(
             float(amplitude_deg),
@@ -77,11 +82,6 @@ def default_gait(robot: Robot) -> tuple[str, GaitTable, float]:
     Returns ``(description, gait table, frequency_hz)``; robots other than the thesis
     configurations get the snake gait (A 60°, O 0°, Δφ 120°) at 1 Hz.
     """
-    from hormodular.controller import (
-        CONFIGURATION_NAMES,
-        bundled_frequency_table,
-        bundled_gait_table,
-    )
 
     name = str(robot.name)
     for configuration, configuration_name in CONFIGURATION_NAMES.items():

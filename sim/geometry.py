@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
+from hormodular.cad import REPYModule, load_pcb, load_servo
 from hormodular.sim.inertia import Inertial
 
 if TYPE_CHECKING:
@@ -148,8 +149,6 @@ def geometry_for(servo: ServoChoice, *, pcb: PcbChoice | None = None) -> ModuleG
     Computed once per process per (servo, board): the CAD and mass properties take a
     while and every simulated robot of that servo shares them.
     """
-    from hormodular.cad import REPYModule, load_pcb, load_servo
-
     if isinstance(servo, str):
         servo = load_servo(servo)
     if pcb is None:

@@ -13,7 +13,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
+from hormodular.controller import FrequencyTable, GaitTable, ModularRobot, discover
 from hormodular.controller.network import DEFAULT_PROTOCOL, PROTOCOLS, ProtocolName
+from hormodular.controller.role_table import (
+    RoleGaitTable,
+    bundled_role_library,
+    role_table_from_gait_table,
+)
 from hormodular.sim.episode import Episode, _check_time, _episode, simulated_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.settings import SimSettings
@@ -46,12 +52,6 @@ def hormone_tables(
             with the thesis protocol. GaitTableError: ``gait_table`` without one of the
             robot's IDs (general protocol, when re-keying it).
     """
-    from hormodular.controller import FrequencyTable, GaitTable, discover
-    from hormodular.controller.role_table import (
-        RoleGaitTable,
-        bundled_role_library,
-        role_table_from_gait_table,
-    )
 
     if protocol not in PROTOCOLS:
         raise SimError(
@@ -124,7 +124,6 @@ def evaluate_hormone(
             protocol. GaitTableError: a table without one of the robot's IDs (general
             protocol, when re-keying ``gait_table``).
     """
-    from hormodular.controller import ModularRobot
     from hormodular.sim.imu import imu_robot
 
     tables, frequencies = hormone_tables(

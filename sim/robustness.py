@@ -17,6 +17,9 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
+from hormodular.cad import load_servo
+from hormodular.fileio import write_bytes_atomic
+from hormodular.robots import load_robot
 from hormodular.sim.errors import SimError
 from hormodular.sim.perturb import PerturbationModel, World
 from hormodular.sim.settings import SimSettings
@@ -64,8 +67,6 @@ _SERVOS: dict[str, Servo] = {}
 
 def run_job(job: GaitJob) -> float:
     """The job's speed (cm/s; NaN when the physics failed)."""
-    from hormodular.cad import load_servo
-    from hormodular.robots import load_robot
     from hormodular.sim.episode import evaluate_gait, evaluate_oscillators
 
     robot = _loaded(job.robot, load_robot, _ROBOTS)
@@ -148,7 +149,6 @@ def robustness_report(
     if samples < 1:
         raise SimError(f"must be at least 1, got {samples}", field="samples")
     model = model or PerturbationModel()
-    from hormodular.robots import load_robot
 
     n = int(load_robot(base.robot).module_count)
     worlds = [model.sample(seed, i, n) for i in range(samples)]
@@ -197,8 +197,6 @@ def plot_report(report: dict[str, Any], path: Path, *, title: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from hormodular.fileio import write_bytes_atomic
 
     speeds = [s["speed_cm_s"] for s in report["samples"]]
     speeds = [s for s in speeds if s is not None and math.isfinite(s)]

@@ -29,6 +29,7 @@ from fastapi_offline import FastAPIOffline
 from pydantic import ValidationError
 from starlette.concurrency import run_in_threadpool
 
+from hormodular.cad import builtin_pcbs, builtin_servos
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
 from hormodular.evolve.raydriver import SupervisedRayExecutor
@@ -53,6 +54,7 @@ from hormodular.evolve.service.store import (
     StoreUnavailable,
 )
 from hormodular.inputs import problems_of
+from hormodular.robots import bundled_robot_names, robot_from_bytes, robot_to_yaml
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
 
@@ -398,8 +400,6 @@ def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
 
     The checks and messages are the CLI's for a file of the same name and bytes.
     """
-    from hormodular.robots import robot_from_bytes, robot_to_yaml
-
     try:
         source = _upload_source(filename)
         robot = robot_from_bytes(
@@ -412,8 +412,6 @@ def _parse_upload(data: bytes, filename: str | None) -> tuple[str, str]:
 
 def _run_spec(fields: dict[str, Any], robot: str) -> RunSpec:
     """The request's :class:`RunSpec` (its robot chosen), or a 422 naming every bad field."""
-    from hormodular.cad import builtin_pcbs, builtin_servos
-
     for key, known in (("servo", builtin_servos()), ("pcb", builtin_pcbs())):
         if key in fields and fields[key] not in known:
             raise invalid(key, f"this service builds only {', '.join(known)}", fields[key])
@@ -434,8 +432,6 @@ def _create(
     fields: dict[str, Any], upload: bytes, filename: str | None, service: ServiceContext
 ) -> RunRecord:
     """Validate the request against the engine and store the run (runs in a thread)."""
-    from hormodular.robots import bundled_robot_names
-
     robot_yaml: str | None = None
     given = fields.get("robot")
     if upload:
@@ -482,8 +478,6 @@ def _api_router() -> APIRouter:
     @router.get("/robots", response_model=list[str])
     def robots() -> list[str]:
         """Bundled robot names a run may use."""
-        from hormodular.robots import bundled_robot_names
-
         return bundled_robot_names()
 
     @router.post(
