@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BeforeValidator, Field, ValidationError, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.errors import EvolveError
@@ -168,15 +168,18 @@ class RunSpec(InputModel):
         return cls(**data)
 
 
-@dataclass(frozen=True)
-class GenerationRecord:
-    """Summary of one generation (one line of ``history.jsonl``); speeds in cm/s.
+class GenerationRecord(BaseModel):
+    """Summary of one generation: one line of ``history.jsonl``, one row of the service's
+    store, one item of ``GET /api/runs/{id}/history`` and one SSE ``generation`` event.
 
-    ``best_cm_s`` is the best speed found so far in the run (what thesis figure 7.1 plots);
-    ``generation_best_cm_s``, ``mean_cm_s`` and ``worst_cm_s`` are over this generation's
-    successful evaluations (``None`` if all failed); ``failed`` counts failed evaluations;
-    ``evaluations`` is the running total; ``wall_s`` the run's wall time so far (all sessions).
+    Speeds in cm/s. ``best_cm_s`` is the best speed found so far in the run (what thesis
+    figure 7.1 plots); ``generation_best_cm_s``, ``mean_cm_s`` and ``worst_cm_s`` are over
+    this generation's successful evaluations (``None`` if all failed); ``failed`` counts
+    failed evaluations; ``evaluations`` is the running total; ``wall_s`` the run's wall
+    time so far (all sessions).
     """
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
 
     generation: int
     evaluations: int
@@ -188,8 +191,8 @@ class GenerationRecord:
     failed: int = 0
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain dict (JSON)."""
-        return asdict(self)
+        """Plain dict (JSON): the ``history.jsonl`` line."""
+        return self.model_dump()
 
 
 @dataclass(frozen=True)

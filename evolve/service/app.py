@@ -30,11 +30,10 @@ from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
-from hormodular.evolve.runner import RunSpec
+from hormodular.evolve.runner import GenerationRecord, RunSpec
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
-    GenerationOut,
     Health,
     ReplayOut,
     RunDetail,
@@ -464,10 +463,12 @@ def _api_router() -> APIRouter:
         """Status, progress, best and mean speed, timings."""
         return detail(run)
 
-    @router.get("/runs/{run_id}/history", response_model=list[GenerationOut], responses=responses)
-    def history(run: Run, service: Context) -> list[GenerationOut]:
-        """One record per completed generation."""
-        return [GenerationOut(**row.as_dict()) for row in service.store.history(run.id)]
+    @router.get(
+        "/runs/{run_id}/history", response_model=list[GenerationRecord], responses=responses
+    )
+    def history(run: Run, service: Context) -> list[GenerationRecord]:
+        """One record per completed generation (the lines of ``history.jsonl``)."""
+        return service.store.history(run.id)
 
     def _best(run: RunRecord, service: ServiceContext) -> dict[str, Any]:
         best = service.store.best(run.id)
@@ -525,7 +526,7 @@ def _api_router() -> APIRouter:
             rows = await run_in_threadpool(service.store.history, run.id, after=after)
             for row in rows:
                 yield ServerSentEvent(
-                    event="generation", id=str(row.generation), data=row.as_dict()
+                    event="generation", id=str(row.generation), data=row.to_dict()
                 )
                 after = row.generation
             current = await run_in_threadpool(service.store.get_run, run.id)

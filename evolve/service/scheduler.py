@@ -29,7 +29,6 @@ from hormodular.evolve.service.store import (
     CANCELLED,
     DONE,
     FAILED,
-    GenerationRow,
     RunRecord,
     RunStore,
     new_owner_id,
@@ -312,19 +311,13 @@ class Scheduler:
                 generation = evolution.step_generation()
                 best = self._best_payload(evolution, fitness_wrap, previous_best)
                 previous_best = best
-                row = GenerationRow(
-                    generation=generation.generation,
-                    evaluations=generation.evaluations,
-                    best_cm_s=generation.best_cm_s,
-                    mean_cm_s=generation.mean_cm_s,
-                    worst_cm_s=generation.worst_cm_s,
-                    wall_s=generation.wall_s,
-                    created_at=time.time(),
-                    failed=generation.failed,
-                    retried=view.retried - retried_before,
-                )
                 committed = self.store.commit_generation(
-                    record.id, self.owner, row=row, state=evolution.state_dict(), best=best
+                    record.id,
+                    self.owner,
+                    record=generation,
+                    retried=view.retried - retried_before,
+                    state=evolution.state_dict(),
+                    best=best,
                 )
                 if not committed:
                     log.warning("run %s was taken over by another service process", record.id)

@@ -50,18 +50,6 @@ class RunDetail(RunSummary):
     cancel_requested: bool
 
 
-class GenerationOut(BaseModel):
-    """One line of the history (``history.jsonl`` of ``hormodular evolve run``)."""
-
-    generation: int
-    evaluations: int
-    best_cm_s: float | None
-    mean_cm_s: float | None
-    worst_cm_s: float | None
-    wall_s: float
-    failed: int
-
-
 class BestOut(BaseModel):
     """The best gait so far: table rows ``[id, A, O, Φ]`` (deg), frequency, path ``[t,x,y,z]``.
 

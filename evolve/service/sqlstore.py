@@ -36,13 +36,13 @@ from sqlalchemy.engine import Engine, make_url
 from sqlalchemy.exc import ArgumentError
 from sqlalchemy.orm import DeclarativeBase, Mapped, Session, mapped_column, sessionmaker
 
+from hormodular.evolve.runner import GenerationRecord
 from hormodular.evolve.service.store import (
     CANCELLED,
     FINAL_STATUSES,
     QUEUED,
     RUNNING,
     STATUSES,
-    GenerationRow,
     RunRecord,
     RunStore,
     StoreError,
@@ -112,6 +112,7 @@ class _Generation(_Base):
     wall_s: Mapped[float] = mapped_column(Float)
     created_at: Mapped[float] = mapped_column(Float)
     failed: Mapped[int] = mapped_column(Integer, default=0)
+    generation_best_cm_s: Mapped[float | None] = mapped_column(Float, nullable=True)
 
 
 def _record(run: _Run) -> RunRecord:
@@ -273,7 +274,7 @@ class SqlRunStore(RunStore):
             query = select(_Run).order_by(_Run.created_at.desc(), _Run.id).limit(limit)
             return [_record(run) for run in session.scalars(query)]
 
-    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRow]:
+    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRecord]:
         """See :meth:`RunStore.history`."""
         query = (
             select(_Generation)
@@ -282,14 +283,14 @@ class SqlRunStore(RunStore):
         )
         with self._reading() as session:
             return [
-                GenerationRow(
+                GenerationRecord(
                     generation=row.generation,
                     evaluations=row.evaluations,
                     best_cm_s=row.best_cm_s,
                     mean_cm_s=row.mean_cm_s,
                     worst_cm_s=row.worst_cm_s,
                     wall_s=row.wall_s,
-                    created_at=row.created_at,
+                    generation_best_cm_s=row.generation_best_cm_s,
                     failed=row.failed,
                 )
                 for row in session.scalars(query)
@@ -369,7 +370,8 @@ class SqlRunStore(RunStore):
         run_id: str,
         owner: str,
         *,
-        row: GenerationRow,
+        record: GenerationRecord,
+        retried: int = 0,
         state: Mapping[str, Any],
         best: Mapping[str, Any] | None,
     ) -> bool:
@@ -378,19 +380,20 @@ class SqlRunStore(RunStore):
             run = session.get(_Run, run_id, with_for_update=True)
             if run is None or run.owner != owner or run.status != RUNNING:
                 return False
-            if row.generation != run.generation + 1:
+            if record.generation != run.generation + 1:
                 return False
             session.add(
                 _Generation(
                     run_id=run_id,
-                    generation=row.generation,
-                    evaluations=row.evaluations,
-                    best_cm_s=_finite_or_none(row.best_cm_s),
-                    mean_cm_s=_finite_or_none(row.mean_cm_s),
-                    worst_cm_s=_finite_or_none(row.worst_cm_s),
-                    wall_s=row.wall_s,
-                    created_at=row.created_at,
-                    failed=row.failed,
+                    generation=record.generation,
+                    evaluations=record.evaluations,
+                    best_cm_s=_finite_or_none(record.best_cm_s),
+                    mean_cm_s=_finite_or_none(record.mean_cm_s),
+                    worst_cm_s=_finite_or_none(record.worst_cm_s),
+                    wall_s=record.wall_s,
+                    created_at=time.time(),
+                    failed=record.failed,
+                    generation_best_cm_s=_finite_or_none(record.generation_best_cm_s),
                 )
             )
             payload = session.get(_Payload, run_id)
@@ -400,13 +403,13 @@ class SqlRunStore(RunStore):
             payload.state = json.dumps(dict(state))
             if best is not None:
                 payload.best = json.dumps(dict(best))
-            run.generation = row.generation
-            run.evaluations = row.evaluations
+            run.generation = record.generation
+            run.evaluations = record.evaluations
             best_speed = best.get("speed_cm_s") if best is not None else None
             run.best_speed_cm_s = _finite_or_none(best_speed)
-            run.mean_speed_cm_s = _finite_or_none(row.mean_cm_s)
-            run.wall_s = row.wall_s
-            run.retried_evaluations = (run.retried_evaluations or 0) + row.retried
+            run.mean_speed_cm_s = _finite_or_none(record.mean_cm_s)
+            run.wall_s = record.wall_s
+            run.retried_evaluations = (run.retried_evaluations or 0) + retried
             run.heartbeat_at = time.time()
         return True
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from hormodular.errors import HormodularError
+from hormodular.evolve.runner import GenerationRecord
 
 #: Run statuses. ``queued`` and ``running`` are unfinished; the other three are final.
 QUEUED, RUNNING, DONE, FAILED, CANCELLED = "queued", "running", "done", "failed", "cancelled"
@@ -81,40 +82,6 @@ class RunRecord:
         return self.status in FINAL_STATUSES
 
 
-@dataclass(frozen=True)
-class GenerationRow:
-    """The summary of one completed generation.
-
-    ``best_cm_s`` is the best speed of the run so far, ``mean_cm_s``/``worst_cm_s`` over this
-    generation's successful evaluations (``None`` = all failed; ``failed`` counts them);
-    ``evaluations`` the running total; ``wall_s`` the run's wall time so far. ``retried``
-    counts this generation's evaluations that were re-run after losing their worker or node
-    (added to the run's ``retried_evaluations``; not part of the history line).
-    """
-
-    generation: int
-    evaluations: int
-    best_cm_s: float | None
-    mean_cm_s: float | None
-    worst_cm_s: float | None
-    wall_s: float
-    created_at: float
-    failed: int = 0
-    retried: int = 0
-
-    def as_dict(self) -> dict[str, Any]:
-        """The ``history.jsonl`` line of this generation."""
-        return {
-            "generation": self.generation,
-            "evaluations": self.evaluations,
-            "best_cm_s": self.best_cm_s,
-            "mean_cm_s": self.mean_cm_s,
-            "worst_cm_s": self.worst_cm_s,
-            "wall_s": self.wall_s,
-            "failed": self.failed,
-        }
-
-
 class RunStore(ABC):
     """Where runs live. Implementations are thread-safe; returned records are immutable copies.
 
@@ -143,7 +110,7 @@ class RunStore(ABC):
         """The newest ``limit`` runs, newest first."""
 
     @abstractmethod
-    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRow]:
+    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRecord]:
         """Completed generations with number > ``after``, in order."""
 
     @abstractmethod
@@ -176,11 +143,15 @@ class RunStore(ABC):
         run_id: str,
         owner: str,
         *,
-        row: GenerationRow,
+        record: GenerationRecord,
+        retried: int = 0,
         state: Mapping[str, Any],
         best: Mapping[str, Any] | None,
     ) -> bool:
         """Store one completed generation in one transaction.
+
+        ``retried`` counts this generation's evaluations re-run after losing their worker
+        or node (added to the run's ``retried_evaluations``; not part of the record).
 
         Returns False (and stores nothing) when ``owner`` no longer owns the run or the
         generation is not the next one.

@@ -20,6 +20,7 @@ from typing import Any
 import httpx
 import pytest
 
+from hormodular.evolve.runner import GenerationRecord
 from hormodular.evolve.service.sqlstore import SqlRunStore
 from hormodular.evolve.service.store import RUNNING
 
@@ -190,6 +191,8 @@ def test_sigkill_and_restart_resume_with_the_same_result(
     resumed, reference = outcome(second.client, run_id), outcome(second.client, reference_id)
     assert [g["generation"] for g in resumed["history"]] == [1, 2]
     assert resumed["history"][-1]["evaluations"] == 12
+    # The API's history items are the runner's records (history.jsonl lines), all fields.
+    assert set(resumed["history"][0]) == set(GenerationRecord.model_fields) - {"wall_s"}
     assert resumed == reference
     assert resumed["gait_table"].strip() and resumed["best"] is not None
 

@@ -91,8 +91,8 @@ def test_run_limit_queue_and_same_seed_same_result(
     finally:
         scheduler.stop()
     assert store.get_run(first.id).finished_at <= store.get_run(second.id).started_at
-    assert [r.as_dict() | {"wall_s": 0} for r in store.history(first.id)] == [
-        r.as_dict() | {"wall_s": 0} for r in store.history(second.id)
+    assert [r.to_dict() | {"wall_s": 0} for r in store.history(first.id)] == [
+        r.to_dict() | {"wall_s": 0} for r in store.history(second.id)
     ]
     best = store.best(first.id)
     # The scheduler stores the engine's own result: compare with the engine run directly.

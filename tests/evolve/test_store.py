@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import os
 import pwd
@@ -17,13 +16,13 @@ from pathlib import Path
 
 import pytest
 
+from hormodular.evolve.runner import GenerationRecord
 from hormodular.evolve.service.sqlstore import SqlRunStore, normalise_database_url
 from hormodular.evolve.service.store import (
     CANCELLED,
     DONE,
     QUEUED,
     RUNNING,
-    GenerationRow,
     RunStore,
     StoreError,
     new_owner_id,
@@ -134,16 +133,16 @@ def store(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[RunStore]:
     opened.close()
 
 
-def generation(number: int, best: float, mean: float) -> GenerationRow:
+def generation(number: int, best: float, mean: float) -> GenerationRecord:
     """A generation summary of 6 evaluations each."""
-    return GenerationRow(
+    return GenerationRecord(
         generation=number,
         evaluations=6 * number,
         best_cm_s=best,
         mean_cm_s=mean,
         worst_cm_s=mean - 1.0,
         wall_s=0.5 * number,
-        created_at=time.time(),
+        generation_best_cm_s=best,
     )
 
 
@@ -168,21 +167,21 @@ def test_claim_commit_finish(store: RunStore) -> None:
 
     best = {"speed_cm_s": 3.5, "gait_table": "1 10 0 0\n"}
     assert store.commit_generation(
-        run.id, owner, row=generation(1, 3.5, 2.0), state={"g": 1}, best=best
+        run.id, owner, record=generation(1, 3.5, 2.0), state={"g": 1}, best=best
     )
     # Generation 1 again (a replay) and a skipped generation are refused.
     assert not store.commit_generation(
-        run.id, owner, row=generation(1, 9.0, 2.0), state={"g": 9}, best=None
+        run.id, owner, record=generation(1, 9.0, 2.0), state={"g": 9}, best=None
     )
     assert not store.commit_generation(
-        run.id, owner, row=generation(3, 9.0, 2.0), state={"g": 9}, best=None
+        run.id, owner, record=generation(3, 9.0, 2.0), state={"g": 9}, best=None
     )
     # A process that does not own the run cannot write it.
     assert not store.commit_generation(
-        run.id, "someone-else", row=generation(2, 9.0, 2.0), state={"g": 9}, best=None
+        run.id, "someone-else", record=generation(2, 9.0, 2.0), state={"g": 9}, best=None
     )
     assert store.commit_generation(
-        run.id, owner, row=generation(2, 4.0, 3.0), state={"g": 2}, best={"speed_cm_s": 4.0}
+        run.id, owner, record=generation(2, 4.0, 3.0), state={"g": 2}, best={"speed_cm_s": 4.0}
     )
     stored = store.get_run(run.id)
     assert (stored.generation, stored.evaluations) == (2, 12)
@@ -192,6 +191,8 @@ def test_claim_commit_finish(store: RunStore) -> None:
     assert store.best(run.id) == {"speed_cm_s": 4.0}
     assert [row.best_cm_s for row in store.history(run.id)] == [3.5, 4.0]
     assert [row.generation for row in store.history(run.id, after=1)] == [2]
+    # The store gives back the runner's record, generation_best_cm_s included.
+    assert store.history(run.id)[1] == generation(2, 4.0, 3.0)
 
     assert not store.finish(run.id, "someone-else", DONE)
     assert store.finish(run.id, owner, DONE)
@@ -203,10 +204,12 @@ def test_retried_evaluations_add_up(store: RunStore) -> None:
     owner = new_owner_id()
     store.claim_next(owner, lease_s=30)
     for number, retried in ((1, 2), (2, 0), (3, 3)):
-        row = dataclasses.replace(generation(number, 1.0, 1.0), retried=retried)
-        assert store.commit_generation(run.id, owner, row=row, state={}, best=None)
+        record = generation(number, 1.0, 1.0)
+        assert store.commit_generation(
+            run.id, owner, record=record, retried=retried, state={}, best=None
+        )
     assert store.get_run(run.id).retried_evaluations == 5
-    assert "retried" not in store.history(run.id)[0].as_dict()
+    assert "retried" not in store.history(run.id)[0].to_dict()
 
 
 def test_database_of_an_older_version_gains_the_new_column(tmp_path: Path) -> None:
@@ -216,6 +219,7 @@ def test_database_of_an_older_version_gains_the_new_column(tmp_path: Path) -> No
     SqlRunStore(f"sqlite:///{path}").close()
     with sqlite3.connect(path) as connection:  # the table as the previous version made it
         connection.execute("ALTER TABLE evolve_runs DROP COLUMN retried_evaluations")
+        connection.execute("ALTER TABLE evolve_generations DROP COLUMN generation_best_cm_s")
         connection.execute(
             "INSERT INTO evolve_runs (id, spec, robot_name, status, generation, evaluations,"
             " created_at, wall_s, cancel_requested) "
@@ -229,6 +233,9 @@ def test_database_of_an_older_version_gains_the_new_column(tmp_path: Path) -> No
     with sqlite3.connect(path) as connection:
         columns = {row[1] for row in connection.execute("PRAGMA table_info(evolve_runs)")}
     assert "retried_evaluations" in columns
+    with sqlite3.connect(path) as connection:
+        columns = {row[1] for row in connection.execute("PRAGMA table_info(evolve_generations)")}
+    assert "generation_best_cm_s" in columns
 
 
 def test_failed_scores_are_stored_as_null(store: RunStore) -> None:
@@ -237,7 +244,7 @@ def test_failed_scores_are_stored_as_null(store: RunStore) -> None:
     store.claim_next(owner, lease_s=30)
     nan = float("nan")
     assert store.commit_generation(
-        run.id, owner, row=generation(1, nan, nan), state={"fitness": [nan]}, best=None
+        run.id, owner, record=generation(1, nan, nan), state={"fitness": [nan]}, best=None
     )
     row = store.history(run.id)[0]
     assert row.best_cm_s is None and row.mean_cm_s is None
@@ -289,7 +296,11 @@ def test_concurrent_writers_never_lock(store: RunStore) -> None:
         try:
             for number in range(1, 11):
                 ok = store.commit_generation(
-                    run_id, owner, row=generation(number, 1.0, 1.0), state={"n": number}, best=None
+                    run_id,
+                    owner,
+                    record=generation(number, 1.0, 1.0),
+                    state={"n": number},
+                    best=None,
                 )
                 assert ok
                 store.get_run(run_id)
