@@ -11,6 +11,7 @@ import asyncio
 import json
 import logging
 import secrets
+import time
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
@@ -20,7 +21,7 @@ from typing import Annotated, Any, Literal
 import platformdirs
 from fastapi import APIRouter, Depends, FastAPI, Header, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, PlainTextResponse
+from fastapi.responses import FileResponse, JSONResponse, PlainTextResponse
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
@@ -30,7 +31,9 @@ from starlette.concurrency import run_in_threadpool
 
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
+from hormodular.evolve.raydriver import SupervisedRayExecutor
 from hormodular.evolve.runner import GenerationRecord, RunSpec
+from hormodular.evolve.service.memstore import MEMORY_URL, MemoryRunStore
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
@@ -41,7 +44,12 @@ from hormodular.evolve.service.schemas import (
     RunTimings,
 )
 from hormodular.evolve.service.sqlstore import SqlRunStore
-from hormodular.evolve.service.store import FINAL_STATUSES, RunRecord, RunStore
+from hormodular.evolve.service.store import (
+    FINAL_STATUSES,
+    RunRecord,
+    RunStore,
+    StoreUnavailable,
+)
 from hormodular.inputs import problems_of
 from hormodular.sim.viewer import STATIC_DIR as VIEWER_STATIC_DIR
 from hormodular.sim.viewer import viewer_meshes
@@ -82,6 +90,37 @@ class ServiceError(HormodularError):
 
 
 # -- application state ---------------------------------------------------------------------
+class RunWatch:
+    """The runs' current records, read from the store at most once per ``max_age_s`` per run.
+
+    Every event stream of a run asks for the run's record each poll; with many clients that
+    was two database reads per stream and poll. The streams of one run now share one read
+    (single flight per run), and ask for the history only when a new generation is there.
+    Used from the event loop only.
+    """
+
+    def __init__(self, store: RunStore, max_age_s: float) -> None:
+        self._store = store
+        self._max_age_s = max_age_s
+        self._seen: dict[str, tuple[float, RunRecord | None]] = {}
+        self._locks: dict[str, asyncio.Lock] = {}
+
+    async def run(self, run_id: str) -> RunRecord | None:
+        """The run's record, at most ``max_age_s`` old; ``None`` when it does not exist."""
+        lock = self._locks.setdefault(run_id, asyncio.Lock())
+        async with lock:
+            seen = self._seen.get(run_id)
+            now = time.monotonic()
+            if seen is None or now - seen[0] >= self._max_age_s:
+                record = await run_in_threadpool(self._store.get_run, run_id)
+                seen = self._seen[run_id] = (time.monotonic(), record)
+                if len(self._seen) > 1000:  # forget runs nobody watches any more
+                    for old in [k for k, (t, _) in self._seen.items() if now - t > 60]:
+                        self._seen.pop(old, None)
+                        self._locks.pop(old, None)
+            return seen[1]
+
+
 @dataclass
 class ServiceContext:
     """What the routes need, built in the lifespan."""
@@ -91,14 +130,18 @@ class ServiceContext:
     scheduler: Scheduler
     executor: Executor
     backend: str
+    watch: RunWatch
+
+
+def open_store(url: str) -> RunStore:
+    """The store named by ``--db``: :data:`MEMORY_URL` or an SQL database URL."""
+    return MemoryRunStore() if url == MEMORY_URL else SqlRunStore(url)
 
 
 def make_executor(settings: ServiceSettings) -> Executor:
     """The shared evaluation executor named by the settings."""
     if settings.executor == "ray":
-        from hormodular.evolve.rayexec import RayExecutor
-
-        return RayExecutor(settings.ray_address, workers=settings.workers)
+        return SupervisedRayExecutor(settings.ray_address, workers=settings.workers)
     return ResilientProcessPool(settings.workers)
 
 
@@ -112,7 +155,7 @@ def create_app(
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-        store = SqlRunStore(settings.db_url)
+        store = open_store(settings.db_url)
         executor = executor_factory(settings)
         scheduler = Scheduler(
             store,
@@ -127,7 +170,12 @@ def create_app(
             warm_up()  # workers boot while the server starts, not during the first run
         scheduler.start()
         app.state.service = ServiceContext(
-            settings, store, scheduler, executor, backend=store.backend
+            settings,
+            store,
+            scheduler,
+            executor,
+            backend=store.backend,
+            watch=RunWatch(store, settings.events_poll_s),
         )
         try:
             yield
@@ -147,6 +195,7 @@ def create_app(
         static_url="/docs-assets",
     )
     app.include_router(_api_router())
+    app.add_exception_handler(StoreUnavailable, _store_unavailable)
     # Before /static, which would otherwise take /static/viewer/... too.
     # The 3-D viewer's scripts (three.js bundle, viewer) are those of ``sim view`` pages.
     app.mount("/static/viewer", StaticFiles(directory=VIEWER_STATIC_DIR), name="viewer")
@@ -171,6 +220,12 @@ def create_app(
         return FileResponse(STATIC_DIR / "index.html")
 
     return app
+
+
+async def _store_unavailable(request: Request, error: Exception) -> JSONResponse:
+    """503 with ``Retry-After`` while the database cannot be reached (a restart, an outage)."""
+    message = error.message if isinstance(error, StoreUnavailable) else str(error)
+    return JSONResponse({"detail": message}, status_code=503, headers={"Retry-After": "5"})
 
 
 # Dependencies that only read memory are ``async`` so that FastAPI does not send each of
@@ -407,10 +462,12 @@ def _api_router() -> APIRouter:
     @router.get("/health", response_model=Health)
     def health(service: Context) -> Health:
         """Liveness plus the run counts by status."""
+        executor_up = service.executor.available()
         return Health(
-            status="ok",
+            status="ok" if executor_up else "degraded",
             database=service.backend,
             executor=service.settings.executor,
+            executor_up=executor_up,
             workers=service.executor.workers,
             max_runs=service.settings.max_runs,
             active_runs=len(service.scheduler.active_run_ids()),
@@ -523,16 +580,21 @@ def _api_router() -> APIRouter:
         """
         after = int(last_event_id) if last_event_id and last_event_id.isdigit() else 0
         while True:
-            rows = await run_in_threadpool(service.store.history, run.id, after=after)
-            for row in rows:
-                yield ServerSentEvent(
-                    event="generation", id=str(row.generation), data=row.to_dict()
-                )
-                after = row.generation
-            current = await run_in_threadpool(service.store.get_run, run.id)
-            if current is None or (current.status in FINAL_STATUSES and not rows):
-                final = summary(current) if current is not None else None
-                yield ServerSentEvent(event="end", data=final.model_dump() if final else None)
+            current = await service.watch.run(run.id)
+            if current is None:
+                yield ServerSentEvent(event="end", data=None)
+                return
+            final = current.status in FINAL_STATUSES
+            if current.generation > after or final:
+                # A final record means every generation is committed: this read gets the rest.
+                rows = await run_in_threadpool(service.store.history, run.id, after=after)
+                for row in rows:
+                    yield ServerSentEvent(
+                        event="generation", id=str(row.generation), data=row.to_dict()
+                    )
+                    after = row.generation
+            if final:
+                yield ServerSentEvent(event="end", data=summary(current).model_dump())
                 return
             await asyncio.sleep(service.settings.events_poll_s)
 
