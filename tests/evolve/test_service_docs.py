@@ -52,6 +52,7 @@ def test_every_documented_option_exists() -> None:
 #: Results of the seeded run the page shows: compared to ``REL_TOLERANCE``. Ids, clocks and
 #: wall times differ from session to session and are compared by shape only.
 NUMBERS = {"generation", "evaluations", "best_cm_s", "mean_cm_s", "worst_cm_s"}
+NUMBERS |= {"generation_best_cm_s"}
 NUMBERS |= {"best_speed_cm_s", "mean_speed_cm_s", "population", "generations"}
 #: The physics is deterministic for a seed; the tolerance allows another CPU's last digits.
 REL_TOLERANCE = 1e-3
