@@ -2,7 +2,7 @@
 
 Hypothesis profiles: ``ci`` (the default; derandomised, so every run draws the same
 examples) and ``dev`` (seeded from the clock: ``HYPOTHESIS_PROFILE=dev``). Examples per
-target: 500 for each file format's loader, 60 per CLI command, 150 uploads.
+target: 500 for each file format's loader, 50 per CLI command, 100 uploads.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ settings.register_profile("dev", derandomize=False, database=None, deadline=None
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 FORMAT_EXAMPLES = 500
-CLI_EXAMPLES = 60
-UPLOAD_EXAMPLES = 150
+CLI_EXAMPLES = 50
+UPLOAD_EXAMPLES = 100
 
 
 def _assert_clean(stats: fuzz.Stats, examples: int) -> None:

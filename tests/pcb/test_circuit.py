@@ -189,3 +189,23 @@ def test_bad_electrical_intent_names_the_field(tmp_path, edit, message):
     with pytest.raises(PcbError) as error:
         load_circuit(_circuit_file(tmp_path, edit))
     assert message in str(error.value) and "board.yaml" in str(error.value)
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        # Crashed with AttributeError ('list' object has no attribute 'get') before.
+        (lambda t: "- a\n- b\n", "board.yaml: the file must hold a mapping of fields, got a list"),
+        # Crashed with an uncaught ValueError (float('x')) before.
+        (lambda t: t.replace("    at: [0, 2, 0]", "    at: [x, 2, 0]", 1),
+         "board.yaml: parts.U1.at[0]: must be a number, got 'x'"),
+        (lambda t: t.replace("    at: [0, 2, 0]", "    at: [.nan, 2, 0]", 1),
+         "board.yaml: parts.U1.at[0]: must be finite, got nan"),
+    ],
+)  # fmt: skip
+def test_a_circuit_that_is_no_mapping_or_has_a_bad_number_is_a_pcb_error(tmp_path, edit, message):
+    from hormodular.pcb import PcbError
+
+    with pytest.raises(PcbError) as error:
+        load_circuit(_circuit_file(tmp_path, edit))
+    assert str(error.value) == message
