@@ -14,7 +14,7 @@ import math
 import statistics
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from hormodular.evolve.executor import Executor
 from hormodular.evolve.fitness import evaluate_task
 from hormodular.evolve.genome import GaitGenome
 from hormodular.evolve.runner import Evolution, FitnessFunction, RunSpec, make_task
+
+if TYPE_CHECKING:
+    from hormodular.sim.episode import EngineName
 
 log = logging.getLogger("hormodular.evolve")
 
@@ -70,7 +73,7 @@ def _run_ours(spec: RunSpec, executor: Executor, fitness: FitnessFunction) -> li
 
 
 def _run_scipy(spec: RunSpec, executor: Executor, fitness: FitnessFunction) -> list[float | None]:
-    from scipy.optimize import differential_evolution
+    from scipy.optimize import Bounds, differential_evolution
 
     genome = GaitGenome.for_robot(spec.load_robot(), spec.resolved_bounds)
     curve: list[float | None] = []
@@ -86,7 +89,7 @@ def _run_scipy(spec: RunSpec, executor: Executor, fitness: FitnessFunction) -> l
     rng = np.random.default_rng(spec.seed)
     differential_evolution(
         _ScipyCost(genome, spec, fitness),
-        [(-1.0, 1.0)] * genome.dim,
+        Bounds(-np.ones(genome.dim), np.ones(genome.dim)),
         strategy="rand1bin",
         maxiter=spec.generations - 1,  # the initial population is the first generation
         mutation=spec.de_f,
@@ -110,7 +113,7 @@ def compare(
     population: int = 40,
     generations: int = 16,
     time_s: float = 30.0,
-    engine: str = "bullet",
+    engine: EngineName = "bullet",
     executor: Executor,
     fitness: FitnessFunction = evaluate_task,
 ) -> dict[str, Any]:

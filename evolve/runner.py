@@ -129,7 +129,7 @@ class RunSpec(InputModel):
             from hormodular.cad import layout_for, load_pcb
 
             servo = load_run_servo(self.servo, self.pcb)
-            layout_for(servo, load_pcb(servo.default_pcb))  # type: ignore[arg-type, attr-defined]
+            layout_for(servo, load_pcb(servo.default_pcb))
         self.resolved_bounds  # noqa: B018 - refuses overrides that make no GaitBounds
         return self
 

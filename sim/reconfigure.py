@@ -30,6 +30,7 @@ import logging
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -38,6 +39,12 @@ from hormodular.sim.imu import ImuSimulatedRobot, body_links
 from hormodular.sim.recorder import xy_distance
 from hormodular.sim.scenario import Scenario, link_text
 from hormodular.sim.settings import SimSettings
+
+if TYPE_CHECKING:
+    from hormodular.controller.network import ProtocolName
+    from hormodular.controller.role_table import GaitTables
+    from hormodular.sim.geometry import ServoChoice
+
 
 log = logging.getLogger("hormodular.sim")
 
@@ -98,12 +105,12 @@ class ReconfigurableRobot(ImuSimulatedRobot):
         **options: as :class:`~hormodular.sim.imu.ImuSimulatedRobot`.
     """
 
-    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: object):
+    def __init__(self, robot: Robot, *, ghosts: Iterable[int] = (), **options: Any):
         self._initial_ghosts = frozenset(int(g) for g in ghosts)
         self._ghosts: frozenset[int] = frozenset()
         # Ghosting changes one module's halves: they must be links of their own.
         settings = options.pop("settings", None) or SimSettings()
-        options["settings"] = replace(settings, merge_fixed_links=False)  # type: ignore[arg-type]
+        options["settings"] = replace(settings, merge_fixed_links=False)
         super().__init__(robot, **options)
 
     def _load(self) -> None:
@@ -218,7 +225,7 @@ class ScenarioRun:
     """The outcome of :func:`run_scenario`."""
 
     scenario: str
-    protocol: str
+    protocol: ProtocolName
     sim_time_s: float
     wall_s: float
     phases: list[PhaseReport]
@@ -226,7 +233,7 @@ class ScenarioRun:
     trajectory: np.ndarray = field(repr=False)
     failed: bool = False
 
-    def to_json(self) -> dict[str, object]:
+    def to_json(self) -> dict[str, Any]:
         """JSON-able summary (NaN becomes None)."""
 
         def clean(value: object) -> object:
@@ -254,11 +261,11 @@ class ScenarioRun:
 def run_scenario(
     scenario: Scenario,
     *,
-    protocol: str | None = None,
+    protocol: ProtocolName | None = None,
     imu_noise_deg: float | None = None,
     seed: int = 0,
     settings: SimSettings | None = None,
-    servo: object = "futaba3003s",
+    servo: ServoChoice = "futaba3003s",
     time_s: float | None = None,
 ) -> ScenarioRun:
     """Simulate ``scenario``: the robot walks, modules join and leave, the gait follows.
@@ -303,14 +310,14 @@ def run_scenario(
     )
     try:
         if protocol == "general":
-            tables: object = bundled_role_library()
+            tables: GaitTables = bundled_role_library()
             frequencies = FrequencyTable({})
         else:
             tables, frequencies = bundled_gait_tables(), bundled_frequency_table()
         controller = ModularRobot(
             robot,
             sim,
-            tables,  # type: ignore[arg-type]
+            tables,
             frequencies,
             protocol=protocol,
             lifetime_periods=scenario.lifetime_periods,

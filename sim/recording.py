@@ -26,6 +26,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -68,7 +69,7 @@ class Recording:
         """Joints (= modules) per frame."""
         return int(self.joints_deg.shape[1])
 
-    def to_json(self) -> dict[str, object]:
+    def to_json(self) -> dict[str, Any]:
         """The version-1 document (rounded to 0.01 mm, 1e-5 and 0.001°: compact)."""
         return {
             "format": FORMAT,
@@ -249,6 +250,7 @@ def recording_from_json(document: object, *, source: str = "recording") -> Recor
     for key, value in (("joint_count", joint_count), ("root_module", root)):
         if not isinstance(value, int) or isinstance(value, bool) or value < 0:
             raise fail(key, f"must be a non-negative integer, got {value!r}")
+    assert isinstance(joint_count, int) and isinstance(root, int)  # checked just above
     if joint_count < 1 or root >= joint_count:
         raise fail("root_module", f"needs 0 <= root_module < joint_count ({joint_count})")
     times = _array(document, "t", (None,), fail)
@@ -276,7 +278,7 @@ def _array(document: dict, key: str, shape: tuple[int | None, ...], fail) -> np.
         values = np.asarray(document[key], dtype=float)
     except (TypeError, ValueError):
         raise fail(key, "must be an array of numbers") from None
-    if len(shape) == 2 and values.size == 0:
+    if len(shape) == 2 and values.size == 0 and shape[1] is not None:
         values = values.reshape(0, shape[1])
     expected = "x".join("n" if s is None else str(s) for s in shape)
     if values.ndim != len(shape) or any(

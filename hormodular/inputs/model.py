@@ -265,7 +265,7 @@ def raise_problems(
 
 
 @functools.lru_cache(maxsize=64)
-def _adapter(model: type) -> TypeAdapter:
+def _adapter(model: Any) -> TypeAdapter[Any]:
     return TypeAdapter(model)
 
 
@@ -290,7 +290,9 @@ def validate(
     try:
         if issubclass(model, BaseModel):
             return model.model_validate(data, context=context)
-        return _adapter(model).validate_python(data, context=context)
+        cls: type = model  # the cache key: the class itself
+        validated: M = _adapter(cls).validate_python(data, context=context)
+        return validated
     except ValidationError as exc:
         raise_problems(problems_of(exc, model), source=source, error=error)
         raise  # unreachable: a ValidationError always has at least one error
