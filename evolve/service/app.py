@@ -33,12 +33,11 @@ from hormodular.cad import builtin_pcbs, builtin_servos
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, ResilientProcessPool
 from hormodular.evolve.raydriver import SupervisedRayExecutor
-from hormodular.evolve.runner import RunSpec
+from hormodular.evolve.runner import GenerationRecord, RunSpec
 from hormodular.evolve.service.memstore import MEMORY_URL, MemoryRunStore
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
-    GenerationOut,
     Health,
     ReplayOut,
     RunDetail,
@@ -519,10 +518,12 @@ def _api_router() -> APIRouter:
         """Status, progress, best and mean speed, timings."""
         return detail(run)
 
-    @router.get("/runs/{run_id}/history", response_model=list[GenerationOut], responses=responses)
-    def history(run: Run, service: Context) -> list[GenerationOut]:
-        """One record per completed generation."""
-        return [GenerationOut(**row.as_dict()) for row in service.store.history(run.id)]
+    @router.get(
+        "/runs/{run_id}/history", response_model=list[GenerationRecord], responses=responses
+    )
+    def history(run: Run, service: Context) -> list[GenerationRecord]:
+        """One record per completed generation (the lines of ``history.jsonl``)."""
+        return service.store.history(run.id)
 
     def _best(run: RunRecord, service: ServiceContext) -> dict[str, Any]:
         best = service.store.best(run.id)
@@ -587,7 +588,7 @@ def _api_router() -> APIRouter:
                 rows = await run_in_threadpool(service.store.history, run.id, after=after)
                 for row in rows:
                     yield ServerSentEvent(
-                        event="generation", id=str(row.generation), data=row.as_dict()
+                        event="generation", id=str(row.generation), data=row.to_dict()
                     )
                     after = row.generation
             if final:

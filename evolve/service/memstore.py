@@ -16,13 +16,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from hormodular.evolve.runner import GenerationRecord
 from hormodular.evolve.service.store import (
     CANCELLED,
     FINAL_STATUSES,
     QUEUED,
     RUNNING,
     STATUSES,
-    GenerationRow,
     RunRecord,
     RunStore,
     new_run_id,
@@ -44,7 +44,7 @@ class _Entry:
     robot_file: str | None
     state: dict[str, Any] | None = None
     best: dict[str, Any] | None = None
-    generations: list[GenerationRow] = field(default_factory=list)
+    generations: list[GenerationRecord] = field(default_factory=list)
 
 
 class MemoryRunStore(RunStore):
@@ -103,7 +103,7 @@ class MemoryRunStore(RunStore):
         records.sort(key=lambda run: run.created_at, reverse=True)  # stable: ties by id
         return copy.deepcopy(records[:limit])
 
-    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRow]:
+    def history(self, run_id: str, *, after: int = 0) -> list[GenerationRecord]:
         """See :meth:`RunStore.history`."""
         with self._lock:
             entry = self._runs.get(run_id)
@@ -175,21 +175,23 @@ class MemoryRunStore(RunStore):
         run_id: str,
         owner: str,
         *,
-        row: GenerationRow,
+        record: GenerationRecord,
+        retried: int = 0,
         state: Mapping[str, Any],
         best: Mapping[str, Any] | None,
     ) -> bool:
         """See :meth:`RunStore.commit_generation`."""
         with self._lock:
             entry = self._owned(run_id, owner)
-            if entry is None or row.generation != entry.record.generation + 1:
+            if entry is None or record.generation != entry.record.generation + 1:
                 return False
-            stored = dataclasses.replace(
-                row,
-                best_cm_s=_finite(row.best_cm_s),
-                mean_cm_s=_finite(row.mean_cm_s),
-                worst_cm_s=_finite(row.worst_cm_s),
-                retried=0,  # counted on the run, not part of the history
+            stored = record.model_copy(
+                update={
+                    "best_cm_s": _finite(record.best_cm_s),
+                    "mean_cm_s": _finite(record.mean_cm_s),
+                    "worst_cm_s": _finite(record.worst_cm_s),
+                    "generation_best_cm_s": _finite(record.generation_best_cm_s),
+                }
             )
             entry.generations.append(stored)
             entry.state = copy.deepcopy(dict(state))
@@ -198,12 +200,12 @@ class MemoryRunStore(RunStore):
             best_speed = best.get("speed_cm_s") if best is not None else None
             self._set(
                 entry,
-                generation=row.generation,
-                evaluations=row.evaluations,
+                generation=record.generation,
+                evaluations=record.evaluations,
                 best_speed_cm_s=_finite(best_speed),
-                mean_speed_cm_s=_finite(row.mean_cm_s),
-                wall_s=row.wall_s,
-                retried_evaluations=entry.record.retried_evaluations + row.retried,
+                mean_speed_cm_s=_finite(record.mean_cm_s),
+                wall_s=record.wall_s,
+                retried_evaluations=entry.record.retried_evaluations + retried,
                 heartbeat_at=time.time(),
             )
         return True

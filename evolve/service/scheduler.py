@@ -24,12 +24,11 @@ import numpy as np
 from hormodular.errors import HormodularError
 from hormodular.evolve.executor import Executor, RunInterrupted, WorkerCrashError
 from hormodular.evolve.fitness import EvaluationTask, evaluate_task
-from hormodular.evolve.runner import Evolution, RunSpec
+from hormodular.evolve.runner import Evolution, GenerationRecord, RunSpec
 from hormodular.evolve.service.store import (
     CANCELLED,
     DONE,
     FAILED,
-    GenerationRow,
     RunRecord,
     RunStore,
     StoreUnavailable,
@@ -333,20 +332,13 @@ class Scheduler:
                 generation = evolution.step_generation()
                 best = self._best_payload(evolution, fitness_wrap, previous_best)
                 previous_best = best
-                row = GenerationRow(
-                    generation=generation.generation,
-                    evaluations=generation.evaluations,
-                    best_cm_s=generation.best_cm_s,
-                    mean_cm_s=generation.mean_cm_s,
-                    worst_cm_s=generation.worst_cm_s,
-                    wall_s=generation.wall_s,
-                    created_at=time.time(),
-                    failed=generation.failed,
-                    retried=view.retried - retried_before,
-                    worlds_seed=generation.worlds_seed,
-                )
                 committed = self._commit(
-                    record.id, row=row, state=evolution.state_dict(), best=best, stop=interrupt
+                    record.id,
+                    record=generation,
+                    retried=view.retried - retried_before,
+                    state=evolution.state_dict(),
+                    best=best,
+                    stop=interrupt,
                 )
                 if not committed:
                     log.warning("run %s was taken over by another service process", record.id)
@@ -409,7 +401,8 @@ class Scheduler:
         self,
         run_id: str,
         *,
-        row: GenerationRow,
+        record: GenerationRecord,
+        retried: int,
         state: dict[str, Any],
         best: dict[str, Any] | None,
         stop: threading.Event,
@@ -426,8 +419,12 @@ class Scheduler:
             nonlocal attempts
             attempts += 1
             if attempts == 2:
-                log.warning("run %s: generation %d waits for the database", run_id, row.generation)
-            return self.store.commit_generation(run_id, self.owner, row=row, state=state, best=best)
+                log.warning(
+                    "run %s: generation %d waits for the database", run_id, record.generation
+                )
+            return self.store.commit_generation(
+                run_id, self.owner, record=record, retried=retried, state=state, best=best
+            )
 
         if self._patiently(attempt, stop=stop):
             return True
@@ -437,7 +434,7 @@ class Scheduler:
         return (
             stored is not None
             and stored.owner == self.owner
-            and stored.generation == row.generation
+            and stored.generation == record.generation
         )
 
     def _open(

@@ -113,8 +113,8 @@ def test_run_limit_queue_and_same_seed_same_result(
     finally:
         scheduler.stop()
     assert store.get_run(first.id).finished_at <= store.get_run(second.id).started_at
-    assert [r.as_dict() | {"wall_s": 0} for r in store.history(first.id)] == [
-        r.as_dict() | {"wall_s": 0} for r in store.history(second.id)
+    assert [r.to_dict() | {"wall_s": 0} for r in store.history(first.id)] == [
+        r.to_dict() | {"wall_s": 0} for r in store.history(second.id)
     ]
     best = store.best(first.id)
     # The scheduler stores the engine's own result: compare with the engine run directly.
@@ -226,10 +226,12 @@ class FlakyStore(MemoryRunStore):
             self.outage -= 1
             raise StoreUnavailable("the database is unavailable: connection refused")
 
-    def commit_generation(self, run_id, owner, *, row, state, best) -> bool:
+    def commit_generation(self, run_id, owner, *, record, retried=0, state, best) -> bool:
         self._down()
-        committed = super().commit_generation(run_id, owner, row=row, state=state, best=best)
-        if row.generation == 2 and not self.lost_commit:
+        committed = super().commit_generation(
+            run_id, owner, record=record, retried=retried, state=state, best=best
+        )
+        if record.generation == 2 and not self.lost_commit:
             self.lost_commit, self.outage = True, 2
             raise StoreUnavailable("the database is unavailable: server closed the connection")
         return committed
@@ -253,9 +255,9 @@ def test_a_commit_lost_with_its_connection_is_neither_repeated_nor_dropped(
         run_to_end(store, pool, tmp_path, run.id)
     assert flaky.lost_commit and flaky.outage == 0
     assert flaky.get_run(runs[0].id).status == DONE
-    history = [r.as_dict() | {"wall_s": 0} for r in flaky.history(runs[0].id)]
+    history = [r.to_dict() | {"wall_s": 0} for r in flaky.history(runs[0].id)]
     assert [line["generation"] for line in history] == [1, 2, 3]
-    assert history == [r.as_dict() | {"wall_s": 0} for r in steady.history(runs[1].id)]
+    assert history == [r.to_dict() | {"wall_s": 0} for r in steady.history(runs[1].id)]
     assert flaky.best(runs[0].id) == steady.best(runs[1].id)
     # The refused retry was recognised as the lost commit: the run went straight on.
     assert "generation 2 waits for the database" in caplog.text
