@@ -195,15 +195,24 @@ def test_the_service_takes_robust_runs(tmp_path: Path) -> None:
 
 
 def test_the_service_store_keeps_each_generations_worlds_seed(store) -> None:  # noqa: F811
-    from hormodular.evolve.service.store import GenerationRow, new_owner_id
+    from hormodular.evolve.runner import GenerationRecord
+    from hormodular.evolve.service.store import new_owner_id
 
     run = store.create_run({"robot": "MultiDof-7-tripod"}, robot_name="MultiDof-7-tripod")
     owner = new_owner_id()
     store.claim_next(owner, lease_s=30)
     for generation, seed in ((1, 2**32 - 1), (2, None)):  # the largest seed; a nominal row
-        row = GenerationRow(generation, 4 * generation, 1.0, 1.0, 1.0, 0.1, 0.0, worlds_seed=seed)
-        assert store.commit_generation(run.id, owner, row=row, state={}, best=None)
-    history = [row.as_dict() for row in store.history(run.id)]
+        record = GenerationRecord(
+            generation=generation,
+            evaluations=4 * generation,
+            best_cm_s=1.0,
+            mean_cm_s=1.0,
+            worst_cm_s=1.0,
+            wall_s=0.1,
+            worlds_seed=seed,
+        )
+        assert store.commit_generation(run.id, owner, record=record, state={}, best=None)
+    history = [row.to_dict() for row in store.history(run.id)]
     assert [row["worlds_seed"] for row in history] == [2**32 - 1, None]
 
 
