@@ -85,6 +85,7 @@ def build_order(robot: Robot) -> tuple[int, tuple[Connection, ...]]:
             placed.add(remote)
             depth[remote] = depth[module] + 1
             up = specs[module].rotation.T @ specs[remote].rotation @ np.array([0.0, 0.0, 1.0])
+            up_x, up_y, up_z = (int(np.rint(v)) for v in up)
             steps.append(
                 Connection(
                     step=len(steps) + 1,
@@ -95,7 +96,7 @@ def build_order(robot: Robot) -> tuple[int, tuple[Connection, ...]]:
                     relative_orientation=relative_orientation(
                         int(connector), orientation(module), orientation(remote)
                     ),
-                    child_up_in_parent=tuple(int(np.rint(v)) for v in up),  # type: ignore[arg-type]
+                    child_up_in_parent=(up_x, up_y, up_z),
                     depth=depth[remote],
                 )
             )

@@ -37,9 +37,9 @@ def placed_module_meshes(assembly: object, module: object) -> dict[int, tuple[ob
     ``assembly`` is a :class:`hormodular.sim.assembly.Assembly` (poses in metres),
     ``module`` the :class:`hormodular.cad.REPYModule` all modules are built from.
     """
-    lower, upper = module.lower_mesh(), module.upper_mesh()  # type: ignore[attr-defined]
+    lower, upper = module.lower_mesh(), module.upper_mesh()  # type: ignore[attr-defined]  # a REPYModule
     placed = {}
-    for pose in assembly.modules:  # type: ignore[attr-defined]
+    for pose in assembly.modules:  # type: ignore[attr-defined]  # an Assembly
         transform = np.eye(4)
         transform[:3, :3] = pose.rotation
         transform[:3, 3] = np.asarray(pose.position_m) * 1000.0
@@ -54,7 +54,7 @@ def placed_module_meshes(assembly: object, module: object) -> dict[int, tuple[ob
 
 def robot_limits(placed: dict[int, tuple[object, object]]) -> tuple[np.ndarray, np.ndarray]:
     """The box around every module: the frame all robot pictures share."""
-    corners = np.array([mesh.bounds for pair in placed.values() for mesh in pair])  # type: ignore[attr-defined]
+    corners = np.array([mesh.bounds for pair in placed.values() for mesh in pair])  # type: ignore[attr-defined]  # trimesh
     return corners[:, 0].min(axis=0), corners[:, 1].max(axis=0)
 
 
@@ -75,7 +75,7 @@ def render_robot_so_far(
         lower, upper = placed[index]
         meshes += [(lower, LOWER_COLOUR), (upper, UPPER_COLOUR)]
     return render_meshes(
-        meshes,  # type: ignore[arg-type]
+        meshes,  # type: ignore[arg-type]  # (trimesh, colour) pairs
         path,
         elevation_deg=ROBOT_ELEVATION_DEG,
         azimuth_deg=ROBOT_AZIMUTH_DEG,
@@ -88,7 +88,7 @@ def render_robot_so_far(
 def render_exploded(module: object, path: Path) -> Path:
     """The exploded module with every fastener (the picture of docs/cad.md)."""
     return render_meshes(
-        exploded_meshes(module),  # type: ignore[arg-type]
+        exploded_meshes(module),  # type: ignore[arg-type]  # a REPYModule
         path,
         size_px=800,
         azimuth_deg=-55.0,

@@ -95,8 +95,8 @@ def write_guide(
 
         module = REPYModule(servo, pcb)
         parts_json = build_parts(servo, pcb, work / "parts", module=module)
-        if plan_document is not None:
-            source = Path(print_plan)  # type: ignore[arg-type]
+        if plan_document is not None and print_plan is not None:
+            source = Path(print_plan)
             shutil.copytree(source if source.is_dir() else source.parent, work / "print")
         elif slicer is not None:
             step("print plan (PrusaSlicer)")

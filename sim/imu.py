@@ -133,7 +133,7 @@ class ImuReadings:
         **options: Any,
     ):
         super().__init__(robot, **options)  # type: ignore[call-arg]  # the engine's, by the MRO
-        self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)  # type: ignore[arg-type]
+        self.imu = SimulatedIMU(self, noise_deg=imu_noise_deg, seed=imu_seed, half=imu_half)  # type: ignore[arg-type]  # self is an engine by the MRO
 
     def module_orientations(self) -> list[tuple[float, float, float]] | None:
         """Per module ``(roll, pitch, yaw)`` degrees measured from the body poses."""

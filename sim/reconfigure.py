@@ -216,7 +216,8 @@ class MujocoReconfigurableRobot(ImuMujocoRobot):
         if wanted == self._ghosts:
             return
         mj, model, data = self._mj, self.model, self.data
-        mass, inertia, contype, conaffinity, margin = self._original  # type: ignore[misc]
+        assert self._original is not None, "reset() records the originals first"
+        mass, inertia, contype, conaffinity, margin = self._original
         ghost_bodies = {self.half_bodies[(m, h)] for m in wanted for h in ("lower", "upper")}
         for body in {
             self.half_bodies[(m, h)] for m in wanted ^ self._ghosts for h in ("lower", "upper")

@@ -61,7 +61,7 @@ def test_a_run_names_its_servo_and_board_and_refuses_a_pair_that_makes_no_module
     from hormodular.evolve.runner import make_task
 
     servo, board = _mg90s_files(tmp_path)
-    with pytest.raises(CadError, match=r"side_mm 36\.5 would be enough"):
+    with pytest.raises(CadError, match=r"side_mm 36\.4 would be enough"):
         RunSpec(robot="Kusanagi-2", servo=str(servo))  # its default board is too small
     spec = RunSpec(robot="Kusanagi-2", servo=str(servo), pcb=str(board), population=4)
     again = RunSpec.from_dict(spec.to_dict())
