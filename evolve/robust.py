@@ -12,12 +12,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Literal, get_args
+from typing import Literal, get_args
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from hormodular.sim.perturb import World
+from hormodular.sim.perturb import PerturbationModel, World
 
 #: Robust statistics of the N per-world speeds: the mean (default), the 10th percentile
 #: (linear interpolation, as ``numpy.percentile`` and ``sim robustness``' ``p10_cm_s``),
@@ -41,8 +40,6 @@ def worlds_seed(run_seed: int, generation: int) -> int:
 
 def generation_worlds(seed: int, count: int, module_count: int) -> list[World]:
     """The ``count`` worlds of a worlds seed (sample ``i`` of ``PerturbationModel()``)."""
-    from hormodular.sim.perturb import PerturbationModel
-
     model = PerturbationModel()
     return [model.sample(seed, i, module_count) for i in range(count)]
 

@@ -51,6 +51,7 @@ from hormodular.inputs import (
     raise_problems,
 )
 from hormodular.robots import load_robot
+from hormodular.sim.perturb import PERTURBED_ENGINES
 
 if TYPE_CHECKING:
     from hormodular.robots import Robot
@@ -141,8 +142,6 @@ class RunSpec(InputModel):
     @model_validator(mode="after")
     def _loads(self) -> RunSpec:
         """The robot, servo and board must load, and the pair must make a module."""
-        from hormodular.sim.perturb import PERTURBED_ENGINES
-
         if self.robust and self.engine not in PERTURBED_ENGINES:
             raise EvolveError(
                 f"engine {self.engine!r} cannot simulate perturbed worlds (choose from "

@@ -423,8 +423,9 @@ def _run_spec(fields: dict[str, Any], robot: str) -> RunSpec:
                 for field, problem in problems_of(error, RunSpec)
             ]
         ) from None
-    except HormodularError as error:  # the robot, servo or board cannot make the run
-        raise invalid(error.field or "body", error.problem) from None
+    except HormodularError as error:  # a bad field, or a robot/servo/board that makes no run
+        value = fields.get(error.field) if error.field else None
+        raise invalid(error.field or "body", error.problem, value) from None
 
 
 def _create(

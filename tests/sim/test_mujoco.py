@@ -163,7 +163,10 @@ def test_episodes_are_deterministic():
 def test_non_adjacent_bodies_collide_when_a_snake_coils_up():
     sim = MujocoRobot(load_robot("Kusanagi-8"), settings=SimSettings(settle_s=0.2))
     try:
-        sim.set_joint_angles([90.0] * 8)
+        # 75° coils the tail onto the head (and module 3). At 90° the closed ring folds
+        # joint 4 to 0°, a toggle that multiplies the stall torques to ~100 N per contact
+        # point and MuJoCo's soft contacts yield 3.1 mm under it (measured 2026-12-22).
+        sim.set_joint_angles([75.0] * 8)
         sim.advance(2.0)
         model, data = sim.model, sim.data
         touching = []
