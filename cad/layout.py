@@ -40,6 +40,14 @@ CONNECTOR_PITCH_MM = 30.0
 CONNECTOR_SCREW_MM = 3.0
 #: Thinnest wall a part may have (FDM printers: three 0.4 mm perimeters).
 MIN_WALL_MM = 1.2
+#: Room kept behind a base's connector holes for a nut or a screw head: an M3 nut's
+#: corners (3.18 mm) or the largest head (ISO 7380 M3, 2.85 mm) plus 0.3 mm, deep
+#: enough for a nut and the screw's tail. Where an ear stands closer to a hole than
+#: the radius, it is notched this deep from the base's inner face (cad.parts).
+ACCESS_RADIUS_MM = 3.5
+ACCESS_DEPTH_MM = 5.0
+#: Longest a module is stretched (each end) to keep its side holes clear of that room.
+MAX_STRETCH_MM = 30.0
 #: Fused-deposition PLA as printed (documented in docs/cad.md).
 PLA_DENSITY_G_CM3 = 1.24
 PRINT_SOLID_FRACTION = 0.75
@@ -274,28 +282,31 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     horn_ear_x = (top + fit.servo_top_clearance_mm, right)
     seat = top + servo.horn_distance_mm
 
-    base_inner = axis_to_end - wall
     near_tab_tip = servo.body_length_mm - servo.shaft_y_mm + servo.tab_width_mm
     lower_radius = near_tab_tip + 1.0
-    if lower_radius > base_inner - fit.ear_clearance_mm:
+    if lower_radius > axis_to_end - wall - fit.ear_clearance_mm:
         raise CadError("near tab reaches the upper base", source=servo.name, field="shaft.y_mm")
 
-    # Side hole square: centred on the hinge axis when the ear can hold it and still
-    # swing past the lower base; otherwise moved toward the upper base just enough.
+    # The module ends where the servo does, unless its side holes would then run into
+    # the room kept behind the bases' holes for nuts and heads: the front base's room
+    # is notched into the upper ears, the back base's room swept over the joint range
+    # is cut from them. A short servo (the SG90) is stretched at both ends until every
+    # side hole keeps a whole wall (hole radius + MIN_WALL_MM) clear of both.
     need = hole_r + MIN_WALL_MM + 0.3
-    radius_max = base_inner - fit.ear_clearance_mm
-    y_c = 0.0
-    if math.hypot(half, half) + need > radius_max:
-        reach = radius_max - need
-        if reach <= half:
+    stretched = axis_to_end
+    while True:
+        base_inner = stretched - wall
+        centre = _side_square_centre(half, need, base_inner - fit.ear_clearance_mm)
+        if centre is not None and _side_holes_clear_of_rooms(centre, half, hole_r, base_inner):
+            y_c = centre
+            break
+        if stretched - axis_to_end >= MAX_STRETCH_MM:
             raise CadError(
                 "servo too short for the side connectors", source=servo.name, field="shaft.y_mm"
             )
-        y_c = half - math.sqrt(reach**2 - half**2)
-    if y_c + half + hole_r > base_inner:  # the upper holes must not run into the base
-        raise CadError(
-            "servo too short for the side connectors", source=servo.name, field="shaft.y_mm"
-        )
+        stretched = round(stretched + 0.1, 6)
+    axis_to_end = stretched
+    radius_max = base_inner - fit.ear_clearance_mm
     # Room round the lowest side holes for the hole wall and a nut's corners.
     margin = need + 1.2
     upper_radius = min(radius_max, max(lower_radius, math.hypot(half - y_c, half) + margin))
@@ -328,6 +339,41 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
         side_connector_y_mm=y_c,
         connector_holes_mm=holes,
     )
+
+
+def _side_square_centre(half: float, need: float, radius_max: float) -> float | None:
+    """Y of the side hole square's centre, or ``None`` if the ears cannot hold it.
+
+    Centred on the hinge axis when the ear (at most ``radius_max`` round the axis, to
+    swing past the lower base) holds the lower holes with ``need`` of wall round them;
+    otherwise moved toward the upper base just enough.
+    """
+    if math.hypot(half, half) + need <= radius_max:
+        return 0.0
+    reach = radius_max - need
+    if reach <= half:
+        return None
+    return half - math.sqrt(reach**2 - half**2)
+
+
+def _side_holes_clear_of_rooms(
+    centre: float, half: float, hole_r: float, base_inner: float
+) -> bool:
+    """Do side holes on a square centred at ``centre`` keep their walls out of the rooms?
+
+    The front room is notched into the upper ears ``ACCESS_DEPTH_MM`` deep behind the
+    front base from ``ACCESS_RADIUS_MM`` short of the hole row outward, its far side
+    rising at 45° to the ears' edge (cad.parts): in the (y, |z|) plane the line
+    ``y + |z| = base_inner - ACCESS_DEPTH_MM + half - ACCESS_RADIUS_MM``, which passes
+    closest to the upper side holes. The back room's closest approach to the hinge
+    axis, swept over the joint range, is the radius of its inner corner.
+    """
+    wall = hole_r + MIN_WALL_MM
+    to_notch = (base_inner - ACCESS_DEPTH_MM - ACCESS_RADIUS_MM - (centre + half)) / math.sqrt(2)
+    front_ok = to_notch + 1e-9 >= wall
+    room_radius = math.hypot(base_inner - ACCESS_DEPTH_MM, half - ACCESS_RADIUS_MM)
+    farthest = max(math.hypot(centre + half, half), math.hypot(centre - half, half))
+    return front_ok and farthest + wall <= room_radius + 1e-9
 
 
 def self_tapping_wall_mm(partner_wall_mm: float) -> float:

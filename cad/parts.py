@@ -25,6 +25,8 @@ from hormodular.cad.geometry import (
 )
 from hormodular.cad.holes import HolePlan, default_hole_plan
 from hormodular.cad.layout import (
+    ACCESS_DEPTH_MM,
+    ACCESS_RADIUS_MM,
     MIN_WALL_MM,
     ModuleLayout,
     horn_arm_angles_deg,
@@ -33,10 +35,6 @@ from hormodular.cad.servo import Horn
 
 _EPS = 0.01  # overlap so that touching solids fuse and cutters pass fully through
 _WINDOW_MARGIN_MM = 2.5  # wall kept between a base's wiring window and its holes
-#: Bore behind each base hole: an M3 nut's corners (3.18 mm) or the largest head
-#: (ISO 7380 M3, 2.85 mm) plus 0.3 mm, deep enough for a nut and the screw's tail.
-ACCESS_RADIUS_MM = 3.5
-ACCESS_DEPTH_MM = 5.0
 
 
 def envelope(layout: ModuleLayout) -> Manifold:
@@ -217,7 +215,8 @@ def _locating_ribs(layout: ModuleLayout) -> list[Manifold]:
     the ear along X, reach exactly to the nominal servo body, so it sits centred
     across (two ribs on each side wall, a trapezoid 2 mm wide at the wall, 1 mm at the
     tip) and against the lower base along Y (its far tab rests on the base; a 45°
-    gusset in each near corner of the cavity stops the body's near end). Printed
+    gusset in each near corner of the cavity stops the body's near end, and in a
+    module stretched past its servo one in each far corner too). Printed
     holes come out a little small, so the ribs grip: they are crush ribs.
     """
     fit = layout.fit
@@ -248,6 +247,22 @@ def _locating_ribs(layout: ModuleLayout) -> list[Manifold]:
                     (y1, sign * (w - 2.0)),
                     (y1, sign * (w + _EPS)),
                     (cy1 + _EPS, sign * (w + _EPS)),
+                ]
+            )
+            ribs.append(prism_x(gusset, x0, x1))
+    cy0 = y0 - fit.servo_length_clearance_mm
+    stretched = layout.base_inner_y_mm > -y0 + servo.tab_width_mm + 1e-6
+    if stretched and fit.servo_length_clearance_mm > 0:
+        # A module stretched past its servo (layout_for) leaves the far tab short of the
+        # base: gussets in the far corners stop the body's far end as well.
+        stop = fit.servo_length_clearance_mm
+        for sign in (-1.0, 1.0):
+            gusset = CrossSection.hull_points(
+                [
+                    (cy0 - _EPS, sign * (w - 2.0 - stop)),
+                    (y0, sign * (w - 2.0)),
+                    (y0, sign * (w + _EPS)),
+                    (cy0 - _EPS, sign * (w + _EPS)),
                 ]
             )
             ribs.append(prism_x(gusset, x0, x1))

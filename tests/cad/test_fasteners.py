@@ -18,7 +18,7 @@ from manifold3d import Manifold
 from hormodular.cad import REPYModule, load_pcb, load_servo
 from hormodular.cad.parts import horn_solid
 
-from .solids import diameter, entry_solid
+from .solids import cylinder_along, diameter, entry_solid
 
 #: ISO 888 preferred lengths (mm) of metric screws up to 30 mm, ISO 1478 of ST screws.
 ISO_888_LENGTHS = {3, 4, 5, 6, 8, 10, 12, 14, 16, 20, 25, 30}
@@ -200,6 +200,49 @@ def test_fasteners_touch_only_their_own_holes_at_zero_angle(built):
         # Head, nut and washer only sit on faces; the shank only fills its own hole.
         overlap = (solid ^ own[entry["link"]]).volume()
         assert overlap < 0.01, (entry["name"], overlap)
+
+
+def test_fasteners_of_one_link_leave_each_other_room(built):
+    # Before the SG90 module was stretched its front-base nuts sat on the side screws
+    # at y = 19.5 (4.9 and 17.9 mm³ of overlap): fasteners of one link must part too.
+    module, document = built
+    box = _module_box(module)
+    turns = _nut_turns(module, document["fasteners"])
+    solids = {
+        e["name"]: entry_solid(e, nut_turn=turns[e["name"]]) ^ box for e in document["fasteners"]
+    }
+    entries = document["fasteners"]
+    for i, first in enumerate(entries):
+        for second in entries[i + 1 :]:
+            if first["link"] != second["link"]:
+                continue
+            a, b = solids[first["name"]], solids[second["name"]]
+            assert (a ^ b).volume() < 1e-3, (first["name"], second["name"])
+            assert a.min_gap(b, 1.0) >= 0.2 - 1e-3, (first["name"], second["name"])
+
+
+def test_every_self_tapping_thread_has_plastic_all_round(built):
+    # A self-tapping screw holds only where there is plastic round its thread. The
+    # rule is one diameter of full thread past the partner's wall and any washer (the
+    # first pitch is not full), so over that length a 0.8 mm ring outside the thread's
+    # major diameter must be solid. On the old SG90 module the side holes at y = 19.5
+    # ran through the notch behind the front base: their rings were 0 % solid.
+    module, document = built
+    own = {"lower": module.lower(), "upper": module.upper()}
+    for entry in document["fasteners"]:
+        if not entry["self_tapping"] or "connector" not in entry:
+            continue
+        axis = np.array(entry["axis"], float)
+        spacer = entry["washer"]["thickness_mm"] if entry["washer"] else 0.0
+        past = spacer + module.layout.wall_mm + PITCH_MM[entry["size"]]
+        start = np.array(entry["origin_mm"], float) + axis * past
+        length = diameter(entry["size"])
+        major = length / 2
+        ring = cylinder_along(start, axis, length, major + 0.8) - cylinder_along(
+            start, axis, length, major
+        )
+        solid = (ring ^ own[entry["link"]]).volume() / ring.volume()
+        assert solid > 0.99, (entry["name"], solid)
 
 
 def test_every_fastener_of_the_sg90_is_sized_for_it():

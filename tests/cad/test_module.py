@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import trimesh
@@ -53,10 +55,20 @@ def test_futaba_meshes_measure_the_stated_size(futaba):
     assert 25.3 <= futaba.side_connector_offset_mm <= 27.5
 
 
+#: The SG90 module's length. The original's ~49.5 mm (digest) put the side holes next
+#: to the front base inside the room kept behind the front base's holes for their nuts
+#: (their screws threaded into nothing, issue #21), so the ends are pushed out until
+#: such a hole's wall (clearance radius 1.7 + 1.2 mm) clears the 45° side of the 5 mm
+#: deep notch that starts 3.5 mm short of the hole row: inner face at least
+#: 15 + 5 + 3.5 + √2 × 2.9 = 27.60 mm from the axis, plus the 4/39.5 × 27 = 2.73 mm wall,
+#: at each end (in 0.1 mm steps from the servo's own end, so up to 0.2 mm longer).
+SG90_LENGTH_MM = 2 * (15 + 5 + 3.5 + math.sqrt(2) * (1.7 + 1.2) + 4.0 / 39.5 * 27)
+
+
 def test_sg90_module_is_smaller_in_every_axis(futaba, sg90):
-    # Digest: SG90 variant 38 mm cross-section, ~49.5 mm long.
+    # Digest: SG90 variant 38 mm cross-section (its length: SG90_LENGTH_MM).
     assert sg90.cross_section_mm == pytest.approx(38.0, abs=0.5)
-    assert sg90.length_mm == pytest.approx(49.5, abs=1.0)
+    assert SG90_LENGTH_MM <= sg90.length_mm <= SG90_LENGTH_MM + 0.2
     big = trimesh.util.concatenate([futaba.lower_mesh(), futaba.upper_mesh()]).extents
     small = trimesh.util.concatenate([sg90.lower_mesh(), sg90.upper_mesh()]).extents
     assert np.all(small < big - 10.0)
@@ -318,7 +330,7 @@ def test_a_board_too_small_for_the_servo_is_refused():
     # The small servo on the big board is fine (and keeps its own length).
     module = REPYModule(load_servo("towerpro-sg90"), load_pcb("skymega"))
     assert module.cross_section_mm == 55.0
-    assert module.length_mm == pytest.approx(49.5, abs=1.0)
+    assert SG90_LENGTH_MM <= module.length_mm <= SG90_LENGTH_MM + 0.2
 
 
 def test_open_or_empty_mesh_is_rejected_with_a_named_check():
