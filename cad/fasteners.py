@@ -206,7 +206,7 @@ class Fastener:
         return np.asarray(self.origin_mm) + self.length_mm * np.asarray(self.axis)
 
     def to_json(self) -> dict[str, Any]:
-        """The ``parts.json`` entry (issue #21 schema)."""
+        """The ``parts.json`` entry (the documented fastener schema)."""
         record: dict[str, Any] = {
             "name": self.name,
             "kind": self.screw.kind,

@@ -1,4 +1,4 @@
-"""Each joint's collision-free range with the other joints at zero (issue #21).
+"""Each joint's collision-free range with the other joints at zero (the fastener audit).
 
 A robot's modules can hit each other long before a hinge reaches ±90° (in
 MultiDof-11-2, bending joint 1 alone brings legs together). :func:`joint_ranges`

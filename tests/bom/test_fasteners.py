@@ -1,4 +1,4 @@
-"""Hardware lines come from the CAD's fastener list (issue #21), each saying where from."""
+"""Hardware lines come from the CAD's fastener list (the fastener audit), each saying where from."""
 
 from __future__ import annotations
 

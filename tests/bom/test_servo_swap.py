@@ -59,7 +59,7 @@ def test_sg90_lowers_cost_by_servo_difference_plus_filament_saved(parts_json) ->
         "MultiDof-7-tripod", servo="towerpro-sg90", parts_json=parts_json["towerpro-sg90"]
     )
     # 7 modules: below every price break (10 servos, 100 screws/nuts/washers); the
-    # hardware comes from each servo's CAD fastener list (issue #21).
+    # hardware comes from each servo's CAD fastener list (the fastener audit).
     servo_saving = _unit(catalog, "futaba-s3003") - _unit(catalog, "towerpro-sg90")
     density = Decimal(catalog["filament"]["density_g_cm3"])
     grams_saved = _printed_mass_g(parts_json["futaba3003s"], density) - _printed_mass_g(

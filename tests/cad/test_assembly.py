@@ -1,4 +1,4 @@
-"""The assembly sequence (issue #21): every part goes on along a straight free path.
+"""The assembly sequence (the fastener audit): every part goes on along a straight free path.
 
 Read from what ``cad build`` writes, independently of the code that made the
 sequence: the parts are the visual STLs read back, screws and nuts are rebuilt from
@@ -109,7 +109,7 @@ def test_every_part_goes_on_along_a_straight_collision_free_path(built):
 @pytest.mark.slow
 def test_without_the_shaft_slot_the_upper_half_is_blocked_by_the_shaft(built):
     # Negative control: fill the horn ear's slot again; the sweep must find the shaft
-    # (issue #21, item 3: blocked after 1.0-1.5 mm).
+    # (the fastener audit: blocked after 1.0-1.5 mm).
     out, document = built
     sequence = document["assembly"][0]
     upper = f"upper-{sequence['horn']}"

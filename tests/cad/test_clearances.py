@@ -1,4 +1,4 @@
-"""Clearances FDM prints keep (issue #21, item 6), measured on what ``cad build`` writes.
+"""Clearances FDM prints keep (the fastener audit), measured on what ``cad build`` writes.
 
 Side neighbours are placed from the parts.json connector frames alone and turned with
 the hinge; the servo's location is probed by moving its mesh until it meets the

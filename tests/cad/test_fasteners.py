@@ -1,4 +1,4 @@
-"""Fasteners as CAD parts (issue #21), checked independently of the code that places them.
+"""Fasteners as CAD parts (the fastener audit), checked independently of the code that places them.
 
 The fastener solids are rebuilt here from the parts.json entries alone (plain
 manifold3d cylinders and hexagons, sized from the entry and from ISO dimensions
@@ -248,13 +248,13 @@ def test_every_self_tapping_thread_has_plastic_all_round(built):
 def test_every_fastener_of_the_sg90_is_sized_for_it():
     module = REPYModule(load_servo("towerpro-sg90"), load_pcb("skymega-mini"))
     by_name = {f.name: f for f in module.fasteners()}
-    # The SG90's Ø2.2 mm tab holes take M2 screws, not M3 (issue #21, item 5).
+    # The SG90's Ø2.2 mm tab holes take M2 screws, not M3 (the fastener audit).
     assert by_name["tab-0"].screw.size == "M2"
     assert by_name["tab-1"].screw.size == "M2"
 
 
 def test_the_sampled_sweep_finds_the_audit_s_colliding_connector_screw():
-    # Negative control (issue #21, item 1): an M3×16 with a nut behind the right face
+    # Negative control (the fastener audit): an M3×16 with a nut behind the right face
     # at y = -15 hits the servo case when the hinge turns (the audit: +8…+84°).
     module = REPYModule(load_servo("futaba3003s"))
     s = module.side_connector_offset_mm

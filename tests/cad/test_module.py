@@ -48,7 +48,7 @@ def test_futaba_meshes_measure_the_stated_size(futaba):
     assert -low[1] == pytest.approx(41.3, abs=0.5)
     assert high[1] == pytest.approx(41.3, abs=0.5)
     # Ear outer faces = side connector faces (the upper half's extent in x away from
-    # its base): the original's ±25.8 - 0.5 up to the cross-section's ±27.5 (issue #21).
+    # its base): the original's ±25.8 - 0.5 up to the cross-section's ±27.5 (the fastener audit).
     ears = upper.slice_plane([0, 0, 0], [0, 1, 0]).slice_plane([0, 10, 0], [0, -1, 0])
     assert ears.bounds[1][0] == pytest.approx(futaba.side_connector_offset_mm, abs=1e-6)
     assert -ears.bounds[0][0] == pytest.approx(futaba.side_connector_offset_mm, abs=1e-6)
@@ -57,7 +57,7 @@ def test_futaba_meshes_measure_the_stated_size(futaba):
 
 #: The SG90 module's length. The original's ~49.5 mm (digest) put the side holes next
 #: to the front base inside the room kept behind the front base's holes for their nuts
-#: (their screws threaded into nothing, issue #21), so the ends are pushed out until
+#: (their screws threaded into nothing), so the ends are pushed out until
 #: such a hole's wall (clearance radius 1.7 + 1.2 mm) clears the 45° side of the 5 mm
 #: deep notch that starts 3.5 mm short of the hole row: inner face at least
 #: 15 + 5 + 3.5 + √2 × 2.9 = 27.60 mm from the axis, plus the 4/39.5 × 27 = 2.73 mm wall,

@@ -250,7 +250,7 @@ def test_every_part_slices_and_says_why_it_needs_support(sliced_parts):
             assert "floating island" in piece.supports or "overhang" in piece.supports
             assert piece.unsupported is not None
             assert piece.result.filament_g > piece.unsupported.filament_g
-    # Every part of both built-in servos prints without support (issue #14).
+    # Every part of both built-in servos prints without support.
     assert {key for key, (piece, _) in sliced_parts.items() if piece.supports} == set()
 
 

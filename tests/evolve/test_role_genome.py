@@ -1,4 +1,4 @@
-"""Role-keyed genomes (issue 22): every position of a snake gets its own genes, and the
+"""Role-keyed genomes: every position of a snake gets its own genes, and the
 best gait is a role table the hormone controller replays to the same speed."""
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 For each link the four hole centres of the two mating faces coincide in the world
 (faces coplanar, normals opposite), and each screw of the receiving face (or of a
 back-to-back link) runs along the axis of one of the partner's holes. Checked for
-both built-in servos and for a servo described by file (issue #21).
+both built-in servos and for a servo described by file (the fastener audit).
 """
 
 from __future__ import annotations

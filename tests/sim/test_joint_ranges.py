@@ -1,4 +1,4 @@
-"""Each joint's collision-free range with the others at zero (issue #21, item 7)."""
+"""Each joint's collision-free range with the others at zero (the fastener audit)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ def test_the_legs_of_multidof_11_2_limit_joint_1_as_the_audit_found():
     ranges = {
         r.joint: r for r in joint_ranges(load_robot("MultiDof-11-2"), load_servo("futaba3003s"))
     }
-    # The audit (issue #21): bending joint 1 alone makes modules 7 and 9 collide from
+    # The fastener audit: bending joint 1 alone makes modules 7 and 9 collide from
     # ±33°. Only joint 1 is limited; every other joint swings its full ±90°.
     limited = {name for name, r in ranges.items() if (r.lower_deg, r.upper_deg) != (-90, 90)}
     assert limited == {"joint1"}
