@@ -152,18 +152,39 @@ def _context(error: Any, key: str) -> Any:
     return (error.get("ctx") or {}).get(key)
 
 
+def _field_at(model: type, loc: Sequence[int | str]) -> Any:
+    """The pydantic field that validates the value at ``loc`` (None if not a model field)."""
+    parent = _model_at(model, loc[:-1]) if loc else None
+    return _field_by_key(parent, loc[-1]) if parent is not None else None
+
+
 def _is_integer_field(model: type, loc: Sequence[int | str]) -> bool:
     """True when the field at ``loc`` holds an ``int``."""
-    parent = _model_at(model, loc[:-1]) if loc else None
-    field = _field_by_key(parent, loc[-1]) if parent is not None else None
+    field = _field_at(model, loc)
     return field is not None and _unwrap(field.annotation) is int
 
 
-def _problem(error: Any, *, integer: bool = False) -> str:
+def _range_of(model: type, loc: Sequence[int | str]) -> tuple[Any, Any] | None:
+    """``(low, high)`` of a field bounded inclusively on both sides (``ge``, ``le``)."""
+    field = _field_at(model, loc)
+    if field is None:
+        return None
+    low = next((m.ge for m in field.metadata if getattr(m, "ge", None) is not None), None)
+    high = next((m.le for m in field.metadata if getattr(m, "le", None) is not None), None)
+    return None if low is None or high is None else (low, high)
+
+
+def _number(value: Any) -> Any:
+    return int(value) if isinstance(value, float) and value.is_integer() else value
+
+
+def _problem(error: Any, *, integer: bool = False, bounded: tuple[Any, Any] | None = None) -> str:
     """Our wording of one pydantic error (pydantic's own for the rare others).
 
     Args:
         integer: the field holds an integer (a bound then reads "an integer ≥ 4").
+        bounded: ``(low, high)`` of a field bounded on both sides: a bound error then
+            names the whole range ("must be between 0 and 1").
     """
     kind = error["type"]
     value = error.get("input")
@@ -193,6 +214,9 @@ def _problem(error: Any, *, integer: bool = False) -> str:
         return words[kind]
     bounds = {"greater_than": ("gt", ">"), "greater_than_equal": ("ge", "≥")}
     bounds |= {"less_than": ("lt", "<"), "less_than_equal": ("le", "≤")}
+    if kind in ("greater_than_equal", "less_than_equal") and bounded is not None:
+        low, high = (_number(v) for v in bounded)
+        return f"must be {'an integer ' if integer else ''}between {low} and {high}{got}"
     if kind in bounds:
         key, phrase = bounds[kind]
         limit = _context(error, key)
@@ -246,7 +270,8 @@ def problems_of(exc: ValidationError, model: type) -> list[tuple[str, str]]:
         if error["type"] == "extra_forbidden" or loc in merged:
             continue
         integer = _is_integer_field(model, loc)
-        found.append((_dotted(loc), _problem(error, integer=integer)))
+        bounded = _range_of(model, loc)
+        found.append((_dotted(loc), _problem(error, integer=integer, bounded=bounded)))
     order = {field: index for index, field in enumerate(_dotted(tuple(e["loc"])) for e in errors)}
     return sorted(found, key=lambda item: order.get(item[0], 0))
 

@@ -16,7 +16,8 @@ from hormodular.cli import main
         (["--time", "-1"], "--time: must be positive, got -1.0"),
         (["--generations", "0"], "--generations: must be an integer ≥ 1, got 0"),
         (["--amplitude-max", "120"], "--amplitude-max: must be in (0, 90], got 120.0"),
-        (["--de-cr", "1.5"], "--de-cr: must be ≤ 1, got 1.5"),
+        (["--de-cr", "1.5"], "--de-cr: must be between 0 and 1, got 1.5"),
+        (["--de-cr", "-0.5"], "--de-cr: must be between 0 and 1, got -0.5"),
         (["--workers", "0"], "--workers: must be at least 1, got 0"),
     ],
 )
