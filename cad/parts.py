@@ -238,34 +238,24 @@ def _locating_ribs(layout: ModuleLayout) -> list[Manifold]:
                 ]
             )
             ribs.append(prism_x(rib, x0, x1))
-    if fit.servo_length_clearance_mm > 0:
-        stop = fit.servo_length_clearance_mm
-        for sign in (-1.0, 1.0):
-            gusset = CrossSection.hull_points(
-                [
-                    (cy1 + _EPS, sign * (w - 2.0 - stop)),
-                    (y1, sign * (w - 2.0)),
-                    (y1, sign * (w + _EPS)),
-                    (cy1 + _EPS, sign * (w + _EPS)),
-                ]
-            )
-            ribs.append(prism_x(gusset, x0, x1))
-    cy0 = y0 - fit.servo_length_clearance_mm
-    stretched = layout.base_inner_y_mm > -y0 + servo.tab_width_mm + 1e-6
-    if stretched and fit.servo_length_clearance_mm > 0:
+    ends = [(y1, cy1 + _EPS)]
+    if layout.base_inner_y_mm > -y0 + servo.tab_width_mm + 1e-6:
         # A module stretched past its servo (layout_for) leaves the far tab short of the
         # base: gussets in the far corners stop the body's far end as well.
+        ends.append((y0, y0 - fit.servo_length_clearance_mm - _EPS))
+    if fit.servo_length_clearance_mm > 0:
         stop = fit.servo_length_clearance_mm
-        for sign in (-1.0, 1.0):
-            gusset = CrossSection.hull_points(
-                [
-                    (cy0 - _EPS, sign * (w - 2.0 - stop)),
-                    (y0, sign * (w - 2.0)),
-                    (y0, sign * (w + _EPS)),
-                    (cy0 - _EPS, sign * (w + _EPS)),
-                ]
-            )
-            ribs.append(prism_x(gusset, x0, x1))
+        for body_end, cavity_end in ends:
+            for sign in (-1.0, 1.0):
+                gusset = CrossSection.hull_points(
+                    [
+                        (cavity_end, sign * (w - 2.0 - stop)),
+                        (body_end, sign * (w - 2.0)),
+                        (body_end, sign * (w + _EPS)),
+                        (cavity_end, sign * (w + _EPS)),
+                    ]
+                )
+                ribs.append(prism_x(gusset, x0, x1))
     return ribs
 
 
