@@ -11,12 +11,14 @@ import multiprocessing
 import multiprocessing.connection
 import os
 import threading
+import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures import TimeoutError as FutureTimeout
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, TypeVar
+from multiprocessing.context import BaseContext
+from typing import Any, TypeVar, cast
 
 from hormodular.evolve.errors import EvolveError
 
@@ -185,12 +187,8 @@ class LocalExecutor(Executor):
 WORKER_NICENESS = 10
 
 
-def _prepare_worker(registry: Any) -> None:
-    """Worker initialiser: register, die with the service, give it the CPU first, import.
-
-    ``registry``: the pool's queue of worker process ids (see ``worker_pids``).
-    """
-    registry.put(os.getpid())
+def _prepare_worker() -> None:
+    """Worker initialiser: die with the service, give it the CPU first, import."""
     exit_with_parent()
     try:
         os.nice(WORKER_NICENESS)
@@ -206,6 +204,38 @@ def _prepare_worker(registry: Any) -> None:
 def _started() -> bool:
     """A task that only makes a worker process exist."""
     return True
+
+
+class _RecordingContext:
+    """The spawn context, keeping every process a pool makes with it.
+
+    ``ProcessPoolExecutor`` has no public accessor for its processes before Python 3.14,
+    but it makes each of them with ``mp_context.Process``: this context hands those out
+    and keeps them, so the pool's owner knows a worker from the moment it is started
+    (one still booting when the pool closes included). Everything else is the spawn
+    context's.
+    """
+
+    def __init__(self) -> None:
+        self._spawn = multiprocessing.get_context("spawn")
+        self._lock = threading.Lock()
+        self._processes: list[multiprocessing.process.BaseProcess] = []
+
+    def Process(self, *args: Any, **kwargs: Any) -> multiprocessing.process.BaseProcess:
+        """A spawn process, kept for :meth:`started`."""
+        process = self._spawn.Process(*args, **kwargs)
+        with self._lock:
+            self._processes = [p for p in self._processes if p.pid is None or p.is_alive()]
+            self._processes.append(process)
+        return process
+
+    def started(self) -> list[multiprocessing.process.BaseProcess]:
+        """The processes made here that have started and not yet ended."""
+        with self._lock:
+            return [p for p in self._processes if p.pid is not None and p.is_alive()]
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._spawn, name)
 
 
 class ResilientProcessPool(Executor):
@@ -228,15 +258,11 @@ class ResilientProcessPool(Executor):
         self.workers = int(workers or default_workers())
         self.max_attempts = max_attempts
         self.replacements = 0
-        self._context: Any = multiprocessing.get_context("spawn")
+        self._context = _RecordingContext()
         self._lock = threading.Lock()
         self._epoch = 0
         self._pool: ProcessPoolExecutor | None = None
         self._closed = False
-        # Workers put their pid here when they start: ProcessPoolExecutor has no public
-        # accessor for its processes before Python 3.14.
-        self._registry = self._context.SimpleQueue()
-        self._pids: set[int] = set()
 
     def _current(self) -> tuple[ProcessPoolExecutor, int]:
         with self._lock:
@@ -245,9 +271,9 @@ class ResilientProcessPool(Executor):
             if self._pool is None:
                 self._pool = ProcessPoolExecutor(
                     self.workers,
-                    mp_context=self._context,
+                    # duck-typed: every attribute but Process is the spawn context's
+                    mp_context=cast("BaseContext", self._context),
                     initializer=_prepare_worker,
-                    initargs=(self._registry,),
                 )
             return self._pool, self._epoch
 
@@ -314,13 +340,8 @@ class ResilientProcessPool(Executor):
             pool.submit(_started)
 
     def _workers(self) -> list[multiprocessing.process.BaseProcess]:
-        """This pool's live worker processes (children of this process that registered)."""
-        with self._lock:
-            while not self._registry.empty():
-                self._pids.add(self._registry.get())
-            children = [p for p in multiprocessing.active_children() if p.pid in self._pids]
-            self._pids.intersection_update(p.pid for p in children)
-        return children
+        """This pool's live worker processes, booting ones included."""
+        return self._context.started()
 
     def worker_pids(self) -> list[int]:
         """Process ids of the live workers (for monitoring and crash tests)."""
@@ -337,5 +358,10 @@ class ResilientProcessPool(Executor):
         pool.shutdown(wait=False, cancel_futures=True)
         for process in processes:
             process.terminate()
+        # The pool's own thread reaps its workers too; when it wins the race, a join here
+        # returns at once with the process still marked alive until that thread records
+        # the exit code, so wait for the mark, not for one join.
+        deadline = time.monotonic() + 10.0
         for process in processes:
-            process.join(timeout=10)
+            while process.is_alive() and time.monotonic() < deadline:
+                process.join(timeout=0.05)
