@@ -325,7 +325,10 @@ def measure_load(
     with its value after ``warm_up_s`` (default: a tenth of the time, at least 5 s).
     """
     warm_up = max(5.0, seconds / 10) if warm_up_s is None else warm_up_s
-    spec = {"robot": "MultiDof-7-tripod", "population": 4, "generations": 500, "time_s": 1.0}
+    # The runs must outlast the clients: with 1 s episodes an idle 2-core machine ran the
+    # service's 500 generations in 8 of 10 minutes (2026-12-22); 20 s episodes take about
+    # twice the time a generation and stay inside the service's budget.
+    spec = {"robot": "MultiDof-7-tripod", "population": 4, "generations": 500, "time_s": 20.0}
     with tempfile.TemporaryDirectory(prefix="hm-bench-load-") as tmp:
         process, url = start_service(Path(tmp), workers, 2)
         try:
