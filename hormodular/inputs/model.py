@@ -158,15 +158,13 @@ def _field_at(model: type, loc: Sequence[int | str]) -> Any:
     return _field_by_key(parent, loc[-1]) if parent is not None else None
 
 
-def _is_integer_field(model: type, loc: Sequence[int | str]) -> bool:
-    """True when the field at ``loc`` holds an ``int``."""
-    field = _field_at(model, loc)
+def _is_integer_field(field: Any) -> bool:
+    """True when ``field`` (a pydantic field or None) holds an ``int``."""
     return field is not None and _unwrap(field.annotation) is int
 
 
-def _range_of(model: type, loc: Sequence[int | str]) -> tuple[Any, Any] | None:
+def _range_of(field: Any) -> tuple[Any, Any] | None:
     """``(low, high)`` of a field bounded inclusively on both sides (``ge``, ``le``)."""
-    field = _field_at(model, loc)
     if field is None:
         return None
     low = next((m.ge for m in field.metadata if getattr(m, "ge", None) is not None), None)
@@ -175,6 +173,7 @@ def _range_of(model: type, loc: Sequence[int | str]) -> tuple[Any, Any] | None:
 
 
 def _number(value: Any) -> Any:
+    """A float bound that is whole as an ``int`` (``4.0`` reads "4")."""
     return int(value) if isinstance(value, float) and value.is_integer() else value
 
 
@@ -219,9 +218,7 @@ def _problem(error: Any, *, integer: bool = False, bounded: tuple[Any, Any] | No
         return f"must be {'an integer ' if integer else ''}between {low} and {high}{got}"
     if kind in bounds:
         key, phrase = bounds[kind]
-        limit = _context(error, key)
-        if isinstance(limit, float) and limit.is_integer():
-            limit = int(limit)
+        limit = _number(_context(error, key))
         if limit == 0 and key in ("gt", "ge"):
             return f"must be {'positive' if key == 'gt' else 'zero or positive'}{got}"
         return f"must be {'an integer ' if integer else ''}{phrase} {limit}{got}"
@@ -269,9 +266,9 @@ def problems_of(exc: ValidationError, model: type) -> list[tuple[str, str]]:
         loc = tuple(error["loc"])
         if error["type"] == "extra_forbidden" or loc in merged:
             continue
-        integer = _is_integer_field(model, loc)
-        bounded = _range_of(model, loc)
-        found.append((_dotted(loc), _problem(error, integer=integer, bounded=bounded)))
+        field = _field_at(model, loc)
+        problem = _problem(error, integer=_is_integer_field(field), bounded=_range_of(field))
+        found.append((_dotted(loc), problem))
     order = {field: index for index, field in enumerate(_dotted(tuple(e["loc"])) for e in errors)}
     return sorted(found, key=lambda item: order.get(item[0], 0))
 
