@@ -296,7 +296,8 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
     stretched = axis_to_end
     while True:
         base_inner = stretched - wall
-        centre = _side_square_centre(half, need, base_inner - fit.ear_clearance_mm)
+        radius_max = base_inner - fit.ear_clearance_mm
+        centre = _side_square_centre(half, need, radius_max)
         if centre is not None and _side_holes_clear_of_rooms(centre, half, hole_r, base_inner):
             y_c = centre
             break
@@ -306,7 +307,6 @@ def layout_for(servo: Servo, pcb: Pcb, fit: Fit | None = None) -> ModuleLayout:
             )
         stretched = round(stretched + 0.1, 6)
     axis_to_end = stretched
-    radius_max = base_inner - fit.ear_clearance_mm
     # Room round the lowest side holes for the hole wall and a nut's corners.
     margin = need + 1.2
     upper_radius = min(radius_max, max(lower_radius, math.hypot(half - y_c, half) + margin))
