@@ -21,6 +21,7 @@ import argparse
 import asyncio
 import json
 import os
+import random
 import signal
 import subprocess
 import sys
@@ -193,8 +194,16 @@ async def _poller(
     *,
     interval_s: float,
     offset: int,
+    rng: random.Random,
 ) -> None:
-    """One dashboard: every ``interval_s`` the run list, one run, its history and best gait."""
+    """One dashboard: about every ``interval_s`` the run list, one run, its history and best.
+
+    Dashboards are opened at different moments and do not poll in step: each starts at a
+    random phase of the interval and waits 0.9-1.1 × ``interval_s`` between polls (as a
+    load generator such as Locust's ``between`` does). Clients that all fired at the same
+    instant would measure the queue of their own synchronised burst.
+    """
+    await asyncio.sleep(rng.uniform(0.0, interval_s))
     turn = offset
     while time.monotonic() < deadline:
         run_id = run_ids[turn % len(run_ids)]
@@ -208,7 +217,7 @@ async def _poller(
                     figures.errors.append(f"{endpoint}: HTTP {answer.status_code}")
             except httpx.HTTPError as error:
                 figures.errors.append(f"{endpoint}: {type(error).__name__}")
-        await asyncio.sleep(interval_s)
+        await asyncio.sleep(interval_s * rng.uniform(0.9, 1.1))
 
 
 async def _stream(
@@ -218,19 +227,23 @@ async def _stream(
     deadline: float,
     *,
     reconnect_s: float,
+    start_s: float,
+    rng: random.Random,
 ) -> None:
-    """Hold ``/events`` of one run; every ``reconnect_s`` reconnect with ``Last-Event-ID``.
+    """Hold ``/events`` of one run; about every ``reconnect_s`` (0.5-1.5 ×) reconnect with
+    ``Last-Event-ID``, the first connection after ``start_s``.
 
     Every generation id received is kept: a reconnection must continue exactly after the last
     one (nothing missing, nothing twice).
     """
     seen: list[int] = []
     figures.streams.append(seen)
+    await asyncio.sleep(start_s)
     while time.monotonic() < deadline:
         headers = {"Last-Event-ID": str(seen[-1])} if seen else {}
         if seen:
             figures.reconnects += 1
-        until = min(deadline, time.monotonic() + reconnect_s)
+        until = min(deadline, time.monotonic() + reconnect_s * rng.uniform(0.5, 1.5))
         started = time.perf_counter()
         try:
             async with client.stream(
@@ -284,6 +297,7 @@ async def _load(
     seconds: float,
     interval_s: float,
     reconnect_s: float,
+    seed: int,
 ) -> LoadFigures:
     figures = LoadFigures()
     deadline = time.monotonic() + seconds
@@ -292,11 +306,31 @@ async def _load(
     try:
         tasks = []
         for k, session in enumerate(sessions):
+            rng = random.Random(seed * 1_000_003 + k)  # each client its own, reproducible
+            start_s = rng.uniform(0.0, interval_s)
             tasks.append(
-                _poller(session, run_ids, figures, deadline, interval_s=interval_s, offset=k)
+                _poller(
+                    session,
+                    run_ids,
+                    figures,
+                    deadline,
+                    interval_s=interval_s,
+                    offset=k,
+                    rng=random.Random(rng.getrandbits(32)),
+                )
             )
             run_id = run_ids[k % len(run_ids)]
-            tasks.append(_stream(session, run_id, figures, deadline, reconnect_s=reconnect_s))
+            tasks.append(
+                _stream(
+                    session,
+                    run_id,
+                    figures,
+                    deadline,
+                    reconnect_s=reconnect_s,
+                    start_s=start_s,
+                    rng=rng,
+                )
+            )
         await asyncio.gather(*tasks)
     finally:
         for session in sessions:
@@ -316,12 +350,14 @@ def measure_load(
     interval_s: float = 2.0,
     reconnect_s: float = 10.0,
     warm_up_s: float | None = None,
+    seed: int = 0,
 ) -> dict[str, Any]:
     """``clients`` dashboards poll and stream two running runs for ``seconds``.
 
-    Each client polls the run list, a run, its history and its best gait every ``interval_s``
-    and holds the ``/events`` stream of one run, reconnecting with ``Last-Event-ID`` every
-    ``reconnect_s``. ``rss_growth`` compares the service process' resident memory at the end
+    Each client polls the run list, a run, its history and its best gait about every
+    ``interval_s`` and holds the ``/events`` stream of one run, reconnecting with
+    ``Last-Event-ID`` about every ``reconnect_s``; the clients' phases and jitter come from
+    ``seed``. ``rss_growth`` compares the service process' resident memory at the end
     with its value after ``warm_up_s`` (default: a tenth of the time, at least 5 s).
     """
     warm_up = max(5.0, seconds / 10) if warm_up_s is None else warm_up_s
@@ -359,6 +395,7 @@ def measure_load(
                         seconds=seconds,
                         interval_s=interval_s,
                         reconnect_s=reconnect_s,
+                        seed=seed,
                     )
                 )
                 rss_end = service_rss_bytes(process.pid)
@@ -373,6 +410,7 @@ def measure_load(
     return {
         "clients": clients,
         "seconds": seconds,
+        "seed": seed,
         "requests": figures.requests,
         "errors": len(figures.errors),
         "p50_ms": _percentiles(figures.latencies, 50),
@@ -408,6 +446,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--interval", type=float, default=2.0, help="load mode: s between a client's polls (2)"
     )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="load mode: seed of the clients' phases (0)"
+    )
     parser.add_argument("--json", action="store_true", help="one JSON object on stdout")
     args = parser.parse_args(argv)
     if args.clients is not None:
@@ -418,6 +459,7 @@ def main(argv: list[str] | None = None) -> int:
             seconds=args.seconds,
             workers=args.workers,
             interval_s=args.interval,
+            seed=args.seed,
         )
         _print(figures, as_json=args.json)
         return 0 if figures["errors"] == 0 and not figures["sse_missing"] else 1

@@ -11,7 +11,6 @@ import asyncio
 import json
 import logging
 import secrets
-import time
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
@@ -21,7 +20,7 @@ from typing import Annotated, Any, Literal, cast
 import platformdirs
 from fastapi import APIRouter, Depends, FastAPI, Header, HTTPException, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.responses import FileResponse, JSONResponse, PlainTextResponse
+from fastapi.responses import FileResponse, JSONResponse, PlainTextResponse, Response
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from fastapi.staticfiles import StaticFiles
@@ -35,6 +34,7 @@ from hormodular.evolve.executor import Executor, ResilientProcessPool
 from hormodular.evolve.raydriver import SupervisedRayExecutor
 from hormodular.evolve.runner import GenerationRecord, RunSpec
 from hormodular.evolve.service.memstore import MEMORY_URL, MemoryRunStore
+from hormodular.evolve.service.readcache import GenerationViews, RunWatch, View
 from hormodular.evolve.service.scheduler import Scheduler, materialise_robot
 from hormodular.evolve.service.schemas import (
     BestOut,
@@ -93,37 +93,6 @@ class ServiceError(HormodularError):
 
 
 # -- application state ---------------------------------------------------------------------
-class RunWatch:
-    """The runs' current records, read from the store at most once per ``max_age_s`` per run.
-
-    Every event stream of a run asks for the run's record each poll; with many clients that
-    was two database reads per stream and poll. The streams of one run now share one read
-    (single flight per run), and ask for the history only when a new generation is there.
-    Used from the event loop only.
-    """
-
-    def __init__(self, store: RunStore, max_age_s: float) -> None:
-        self._store = store
-        self._max_age_s = max_age_s
-        self._seen: dict[str, tuple[float, RunRecord | None]] = {}
-        self._locks: dict[str, asyncio.Lock] = {}
-
-    async def run(self, run_id: str) -> RunRecord | None:
-        """The run's record, at most ``max_age_s`` old; ``None`` when it does not exist."""
-        lock = self._locks.setdefault(run_id, asyncio.Lock())
-        async with lock:
-            seen = self._seen.get(run_id)
-            now = time.monotonic()
-            if seen is None or now - seen[0] >= self._max_age_s:
-                record = await run_in_threadpool(self._store.get_run, run_id)
-                seen = self._seen[run_id] = (time.monotonic(), record)
-                if len(self._seen) > 1000:  # forget runs nobody watches any more
-                    for old in [k for k, (t, _) in self._seen.items() if now - t > 60]:
-                        self._seen.pop(old, None)
-                        self._locks.pop(old, None)
-            return seen[1]
-
-
 @dataclass
 class ServiceContext:
     """What the routes need, built in the lifespan."""
@@ -134,6 +103,7 @@ class ServiceContext:
     executor: Executor
     backend: str
     watch: RunWatch
+    views: GenerationViews
 
 
 def open_store(url: str) -> RunStore:
@@ -179,6 +149,7 @@ def create_app(
             executor,
             backend=store.backend,
             watch=RunWatch(store, settings.events_poll_s),
+            views=GenerationViews(store),
         )
         try:
             yield
@@ -522,41 +493,44 @@ def _api_router() -> APIRouter:
     @router.get(
         "/runs/{run_id}/history", response_model=list[GenerationRecord], responses=responses
     )
-    def history(run: Run, service: Context) -> list[GenerationRecord]:
+    async def history(run: Run, service: Context) -> Response:
         """One record per completed generation (the lines of ``history.jsonl``)."""
-        return service.store.history(run.id)
+        view = await service.views.history(run)
+        return Response(view.body, media_type="application/json")
 
-    def _best(run: RunRecord, service: ServiceContext) -> dict[str, Any]:
-        best = service.store.best(run.id)
-        if best is None:
+    async def _best(run: RunRecord, service: ServiceContext) -> View[BestOut]:
+        view = await service.views.best(run)
+        if view.value is None:
             raise HTTPException(404, f"run {run.id!r} has no completed generation yet")
-        return best
+        return cast("View[BestOut]", view)
 
     @router.get("/runs/{run_id}/best", response_model=BestOut, responses=responses)
-    def best(run: Run, service: Context) -> BestOut:
+    async def best(run: Run, service: Context) -> Response:
         """The best gait so far, its parameters and its trajectory."""
-        payload = _best(run, service)
-        has_replay = payload.get("replay") is not None
-        return BestOut.model_validate({**payload, "has_replay": has_replay}, from_attributes=False)
+        view = await _best(run, service)
+        return Response(view.body, media_type="application/json")
 
     @router.get("/runs/{run_id}/replay", response_model=ReplayOut, responses=responses)
     def replay(run: Run, service: Context) -> ReplayOut:
         """The best gait replayed in 3-D: recorded when the best gait changed."""
-        stored = _best(run, service).get("replay")
+        stored = service.store.best(run.id)
         if stored is None:
+            raise HTTPException(404, f"run {run.id!r} has no completed generation yet")
+        if stored.get("replay") is None:
             raise HTTPException(404, f"run {run.id!r} has no 3-D replay of its best gait yet")
-        model = {**stored["tree"], **viewer_meshes(stored["tree"]["servo"])}
-        return ReplayOut(model=model, recording=stored["recording"])
+        replayed = stored["replay"]
+        model = {**replayed["tree"], **viewer_meshes(replayed["tree"]["servo"])}
+        return ReplayOut(model=model, recording=replayed["recording"])
 
     @router.get("/runs/{run_id}/gait-table", response_class=PlainTextResponse, responses=responses)
-    def gait_table(run: Run, service: Context) -> PlainTextResponse:
+    async def gait_table(run: Run, service: Context) -> PlainTextResponse:
         """The best gait table (text the controller reads: ``ID A O PHI``)."""
-        return PlainTextResponse(_best(run, service)["gait_table"])
+        return PlainTextResponse((await _best(run, service)).value.gait_table)
 
     @router.get("/runs/{run_id}/frequency", response_class=PlainTextResponse, responses=responses)
-    def frequency(run: Run, service: Context) -> PlainTextResponse:
+    async def frequency(run: Run, service: Context) -> PlainTextResponse:
         """The best frequency table (text the controller reads: ``configurationID Hz``)."""
-        return PlainTextResponse(_best(run, service)["frequency_table"])
+        return PlainTextResponse((await _best(run, service)).value.frequency_table)
 
     @router.post("/runs/{run_id}/cancel", response_model=RunSummary, responses=responses)
     def cancel(run: Run, service: Context) -> RunSummary:
@@ -586,8 +560,8 @@ def _api_router() -> APIRouter:
             final = current.status in FINAL_STATUSES
             if current.generation > after or final:
                 # A final record means every generation is committed: this read gets the rest.
-                rows = await run_in_threadpool(service.store.history, run.id, after=after)
-                for row in rows:
+                history = await service.views.history(current)
+                for row in (row for row in history.value if row.generation > after):
                     yield ServerSentEvent(
                         event="generation", id=str(row.generation), data=row.to_dict()
                     )
