@@ -97,8 +97,8 @@ class GenerationViews:
         payload = self._store.best(run_id)
         if payload is None:
             return View(None, None)
-        fields = {k: v for k, v in payload.items() if k != "replay"}
-        best = BestOut.model_validate({**fields, "has_replay": payload.get("replay") is not None})
+        # BestOut ignores the keys it does not declare (the genome, the 3-D replay).
+        best = BestOut.model_validate({**payload, "has_replay": payload.get("replay") is not None})
         return View(best, best.model_dump_json().encode())
 
     async def _view(self, run: RunRecord, kind: str, read: Callable[[str], View[T]]) -> View[T]:
