@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import warnings
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -75,6 +75,11 @@ class SinusoidalOscillator(Oscillator):
     def exceeds_joint_range(self) -> bool:
         """True when ``|O| + A > 90`` (the sine is clamped at its extremes)."""
         return abs(self.offset_deg) + self.amplitude_deg > JOINT_LIMIT_DEG + 1e-9
+
+    def later(self, seconds: float) -> SinusoidalOscillator:
+        """The same oscillator started ``seconds`` later in its cycle: ``value(t + seconds)``."""
+        phase = (self.phase_deg + 360.0 * self.frequency_hz * seconds) % 360.0
+        return replace(self, phase_deg=phase)
 
     def value(self, t: float) -> float:
         """Target angle in degrees at ``t`` s, clamped to [-90, 90]."""

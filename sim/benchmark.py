@@ -24,7 +24,7 @@ from hormodular.sim.gaits import default_gait
 from hormodular.sim.settings import SimSettings
 
 if TYPE_CHECKING:
-    from hormodular.controller import Oscillator
+    from hormodular.controller import SinusoidalOscillator
     from hormodular.robots import Robot
     from hormodular.sim.episode import EngineName
     from hormodular.sim.geometry import ServoChoice
@@ -41,13 +41,17 @@ REFERENCE_WAVES: tuple[tuple[float, float, float], ...] = (
 )
 #: Simulated seconds per fidelity episode (the accurate setting is slow).
 FIDELITY_TIME_S = 10.0
-#: Drop-jitter seeds each fidelity speed is averaged over: one 10 s episode of a
-#: many-legged robot varies by up to +-25 % with a 1 mm / 1 degree change of the drop
-#: (measured, docs/performance.md), more than the 15 % the check allows.
-FIDELITY_SEEDS: tuple[int, ...] = (1, 2, 3)
+#: Starts each fidelity speed is averaged over: (drop-jitter seed, point of the gait's
+#: cycle it starts at, as a fraction of the first joint's period). One 10 s episode of
+#: a many-legged robot varies by up to +-25 % with a 1 mm / 1 degree change of the drop
+#: (measured, docs/performance.md), more than the 15 % the check allows. The cycle
+#: point is what varies in MuJoCo: its elliptic friction cone is the same in every
+#: direction, and the robot settles to the same rest pose from any drop, so a shifted
+#: or turned drop gives the same speed to 1e-13.
+FIDELITY_STARTS: tuple[tuple[int, float], ...] = ((1, 0.0), (2, 1.0 / 3.0), (3, 2.0 / 3.0))
 
 
-def bench_oscillators(robot: Robot) -> list[Oscillator]:
+def bench_oscillators(robot: Robot) -> list[SinusoidalOscillator]:
     """The open-loop gait a benchmark drives: the thesis gait, else a 60/0/120 wave."""
     from hormodular.sim.gaits import wave_oscillators
 
@@ -354,23 +358,24 @@ def fidelity_check(
 ) -> list[dict[str, Any]]:
     """Speeds of the reference gaits under the fast defaults and the accurate setting.
 
-    Each speed is the mean over the drop jitters of :data:`FIDELITY_SEEDS`; both
-    settings run on ``engine`` (``"bullet"`` or ``"mujoco"``).
+    Each speed is the mean over the starts of :data:`FIDELITY_STARTS` (drop jitter and
+    cycle point); both settings run on ``engine`` (``"bullet"`` or ``"mujoco"``).
     """
     from hormodular.sim.episode import evaluate_oscillators
     from hormodular.sim.gaits import wave_oscillators
 
-    def mean_speed(oscillators: list[Oscillator], settings: SimSettings) -> float:
+    def mean_speed(oscillators: list[SinusoidalOscillator], settings: SimSettings) -> float:
+        period_s = 1.0 / oscillators[0].frequency_hz
         speeds = [
             evaluate_oscillators(
                 robot,
-                oscillators,
+                [o.later(fraction * period_s) for o in oscillators],
                 time_s=time_s,
                 engine=engine,
                 servo=servo,
                 settings=replace(settings, seed=seed),
             ).speed_cm_s
-            for seed in FIDELITY_SEEDS
+            for seed, fraction in FIDELITY_STARTS
         ]
         return sum(speeds) / len(speeds)
 

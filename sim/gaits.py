@@ -16,7 +16,6 @@ from hormodular.controller import (
 from hormodular.sim.errors import SimError
 
 if TYPE_CHECKING:
-    from hormodular.controller import Oscillator
     from hormodular.robots import Robot
 
 
@@ -51,7 +50,7 @@ def wave_oscillators(
     offset_deg: float,
     phase_step_deg: float,
     frequency_hz: float,
-) -> list[Oscillator]:
+) -> list[SinusoidalOscillator]:
     """One oscillator per module index: module ``i`` gets phase ``i * Δφ`` (open loop).
 
     Unlike :func:`wave_gait` this works when modules share a final ID (a snake's middle).

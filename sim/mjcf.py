@@ -74,7 +74,8 @@ class MjcfPhysics:
         iterations: largest number of constraint-solver iterations.
         tolerance: the solver stops when the cost improves by less than this.
         friction: Coulomb friction of the ground and every robot geom.
-        cone: friction cone, ``"pyramidal"`` or ``"elliptic"``.
+        cone: friction cone, ``"elliptic"`` or ``"pyramidal"``.
+        impratio: friction-to-normal impedance ratio (elliptic cone).
         noslip_iterations: extra no-slip solver iterations (0 = off).
         servo_p_gain: commanded joint speed per radian of error (1/s).
     """
@@ -83,7 +84,8 @@ class MjcfPhysics:
     iterations: int = 100
     tolerance: float = 1e-8
     friction: float = 0.5
-    cone: str = "pyramidal"
+    cone: str = "elliptic"
+    impratio: float = 1.0
     noslip_iterations: int = 0
     servo_p_gain: float = 8.3
 
@@ -96,6 +98,7 @@ class MjcfPhysics:
             tolerance=settings.mujoco_tolerance,
             friction=settings.friction,
             cone=settings.mujoco_cone,
+            impratio=settings.mujoco_impratio,
             noslip_iterations=settings.mujoco_noslip_iterations,
             servo_p_gain=settings.servo_p_gain,
         )
@@ -162,6 +165,7 @@ def mjcf_text(
         tolerance=_num(physics.tolerance),
         integrator="implicitfast",
         cone=physics.cone,
+        impratio=_num(physics.impratio),
         noslip_iterations=str(physics.noslip_iterations),
         gravity="0 0 -9.81",
     )

@@ -43,8 +43,11 @@ class SimSettings:
         mujoco_time_step_s: fixed MuJoCo step (s; the implicitfast integrator).
         mujoco_iterations: MuJoCo constraint-solver (Newton) iterations per step, at most.
         mujoco_tolerance: MuJoCo's solver stops once the cost improves by less than this.
-        mujoco_cone: MuJoCo's friction cone, ``"pyramidal"`` (as PyBullet's) or
-            ``"elliptic"``.
+        mujoco_cone: MuJoCo's friction cone: ``"elliptic"`` (Coulomb's, the same in
+            every direction) or ``"pyramidal"`` (four edges along the world's X and Y
+            axes, so a gait's speed depends on its heading).
+        mujoco_impratio: MuJoCo's ratio of friction to normal constraint impedance
+            (elliptic cone only): above 1, friction holds with less creep.
         mujoco_noslip_iterations: MuJoCo's extra no-slip iterations (0 = off).
         seed: when set, the drop pose is jittered (±1 mm, ±1° about Z) with
             ``numpy.random.default_rng(seed)``; ``None`` drops the robot exactly.
@@ -67,7 +70,8 @@ class SimSettings:
     mujoco_time_step_s: Annotated[Positive, Field(le=0.01)] = 0.004
     mujoco_iterations: Annotated[Integer, Field(ge=1)] = 100
     mujoco_tolerance: Annotated[NonNegative, Field(le=0.01)] = 1e-8
-    mujoco_cone: Literal["pyramidal", "elliptic"] = "pyramidal"
+    mujoco_cone: Literal["pyramidal", "elliptic"] = "elliptic"
+    mujoco_impratio: Annotated[Positive, Field(ge=1.0, le=1000.0)] = 1.0
     mujoco_noslip_iterations: Annotated[Integer, Field(ge=0)] = 0
     seed: Annotated[Integer, Field(ge=0, lt=2**32)] | None = None
 

@@ -20,6 +20,16 @@ def test_issue_sine() -> None:
         )
 
 
+def test_later_starts_the_same_sine_further_into_its_cycle() -> None:
+    # A 30, O 60, T 3 s, Φ 90 started 0.75 s (a quarter period) later:
+    # 60 + 30·cos(2π(t + 0.75)/3) = 60 - 30·sin(2πt/3).
+    later = SinusoidalOscillator(30, 60, 90, 1 / 3).later(0.75)
+    assert later.phase_deg == pytest.approx(180.0)
+    for k in range(0, 200):
+        t = k * 0.015
+        assert later.value(t) == pytest.approx(60 - 30 * math.sin(2 * math.pi * t / 3), abs=1e-9)
+
+
 def test_matches_the_original_sinewave_file(reference_dir: Path) -> None:
     expected = [float(v) for v in (reference_dir / "test" / "sinewave.txt").read_text().split()]
     oscillator = SinusoidalOscillator(30, 60, 90, 1 / 3)

@@ -12,7 +12,7 @@ import pytest
 from hormodular.controller import OscillatorLimitWarning, RobotInterface
 from hormodular.robots import load_robot
 from hormodular.sim.bullet import SimulatedRobot
-from hormodular.sim.episode import Episode, evaluate_gait
+from hormodular.sim.episode import evaluate_gait
 from hormodular.sim.gaits import default_gait, wave_gait
 from hormodular.sim.settings import SimSettings
 
@@ -98,29 +98,18 @@ def test_thesis_tripod_moves_more_than_1_cm_in_25_s_under_the_hormone_controller
     tripod = load_robot("MultiDof-7-tripod")
     _, gait, frequency = default_gait(tripod)
 
-    def run(seed: int | None) -> Episode:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", OscillatorLimitWarning)  # thesis row A + |O| > 90
-            return evaluate_gait(
-                tripod,
-                gait,
-                frequency,
-                time_s=25.0,
-                controller="hormone",
-                protocol="thesis",
-                engine=engine,
-                settings=SimSettings(seed=seed),
-            )
-
-    episode = run(None)
-    if engine == "bullet":
-        assert not episode.failed and episode.distance_m > 0.01
-    else:
-        # In MuJoCo the thesis gait barely walks (docs/sim.md): the exact drop ends
-        # 0.6 cm away, jittered drops 2-8 cm; every one of five must pass the bound.
-        for seed in range(5):
-            jittered = run(seed)
-            assert not jittered.failed and jittered.distance_m > 0.01, seed
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", OscillatorLimitWarning)  # thesis row A + |O| > 90
+        episode = evaluate_gait(
+            tripod,
+            gait,
+            frequency,
+            time_s=25.0,
+            controller="hormone",
+            protocol="thesis",
+            engine=engine,
+        )
+    assert not episode.failed and episode.distance_m > 0.01
     # Digest: legs 4, 5, 6 end as 83523, 83522, 83524; the head keeps 31466.
     assert episode.ids is not None
     assert {k: episode.ids[k] for k in (0, 4, 5, 6)} == {0: 31466, 4: 83523, 5: 83522, 6: 83524}

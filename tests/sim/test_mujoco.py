@@ -153,10 +153,34 @@ def test_episodes_are_deterministic():
     again = evaluate_gait(snake, gait, 1.0, time_s=2.0, engine="mujoco")
     assert first.distance_m == again.distance_m != wave.distance_m
     np.testing.assert_array_equal(first.trajectory, again.trajectory)
-    seeded = evaluate_gait(
-        snake, gait, 1.0, time_s=2.0, engine="mujoco", settings=SimSettings(seed=7)
-    )
-    assert seeded.distance_m != first.distance_m
+
+
+@pytest.mark.slow
+def test_with_coulomb_friction_a_gait_goes_as_far_whichever_way_it_starts():
+    # A seed shifts the drop by up to 1 mm and turns it by up to 1 degree. The elliptic
+    # cone's friction is the same in every direction, so the distance cannot change; the
+    # pyramidal cone's four edges lie along the world's X and Y axes, so it does.
+    snake = load_robot("Kusanagi-3")
+    gait = wave_gait(snake, 60.0, 0.0, 120.0)
+
+    def distances(cone: str) -> list[float]:
+        return [
+            evaluate_gait(
+                snake,
+                gait,
+                1.0,
+                time_s=3.0,
+                engine="mujoco",
+                settings=SimSettings(mujoco_cone=cone, seed=seed),  # type: ignore[arg-type]
+            ).distance_m
+            for seed in (None, 7)
+        ]
+
+    straight, turned = distances("elliptic")
+    assert straight > 0.05
+    assert turned == pytest.approx(straight, rel=1e-9)
+    straight, turned = distances("pyramidal")
+    assert turned != pytest.approx(straight, rel=1e-3)
 
 
 @pytest.mark.slow
@@ -164,8 +188,8 @@ def test_non_adjacent_bodies_collide_when_a_snake_coils_up():
     sim = MujocoRobot(load_robot("Kusanagi-8"), settings=SimSettings(settle_s=0.2))
     try:
         # 75° coils the tail onto the head (and module 3). At 90° the closed ring folds
-        # joint 4 to 0°, a toggle that multiplies the stall torques to ~100 N per contact
-        # point and MuJoCo's soft contacts yield 3.1 mm under it (measured 2026-12-22).
+        # joint 3 to 0°, a toggle that multiplies the stall torques to ~15 N per contact,
+        # and MuJoCo's soft contacts yield 3.1 mm under it (measured 2026-12-22).
         sim.set_joint_angles([75.0] * 8)
         sim.advance(2.0)
         model, data = sim.model, sim.data
@@ -183,11 +207,20 @@ def test_non_adjacent_bodies_collide_when_a_snake_coils_up():
 @pytest.mark.slow
 def test_one_body_per_half_welded_is_the_same_robot():
     """``merge_fixed_links=False`` (reconfiguration's model): bolted halves are bodies
-    without a joint; MuJoCo welds them, so the walk is the merged model's up to rounding."""
+    without a joint; MuJoCo welds them, so the robot is the merged model's up to rounding.
+
+    The settled pose agrees to rounding. A walk amplifies rounding (this wave is 2.6 %
+    apart after 1 s, 2.2 % after 5 s, measured 2026-12-22), so it is held to 5 %.
+    """
     quad = load_robot("MultiDof-9-quad")
     text = mjcf_text(assemble(quad, geometry_for("futaba3003s")), merged=False)
     assert text.count("<body ") == 2 * quad.module_count
     assert text.count('type="hinge"') == quad.module_count
+    merged, welded = (
+        MujocoRobot(quad, settings=SimSettings(merge_fixed_links=m)) for m in (True, False)
+    )
+    np.testing.assert_allclose(welded.centre_of_mass(), merged.centre_of_mass(), atol=1e-6)
+    np.testing.assert_allclose(welded.joint_angles(), merged.joint_angles(), atol=0.01)
     gait = wave_gait(quad, 40.0, 0.0, 90.0)
     speeds = [
         evaluate_gait(
@@ -195,4 +228,4 @@ def test_one_body_per_half_welded_is_the_same_robot():
         ).speed_cm_s
         for m in (True, False)
     ]
-    assert speeds[1] == pytest.approx(speeds[0], rel=0.02)
+    assert speeds[1] == pytest.approx(speeds[0], rel=0.05)
