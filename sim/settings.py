@@ -50,7 +50,8 @@ class SimSettings:
             (elliptic cone only): above 1, friction holds with less creep.
         mujoco_noslip_iterations: MuJoCo's extra no-slip iterations (0 = off).
         seed: when set, the drop pose is jittered (±1 mm, ±1° about Z) with
-            ``numpy.random.default_rng(seed)``; ``None`` drops the robot exactly.
+            ``numpy.random.default_rng(seed)``; ``None`` drops the robot exactly. With
+            MuJoCo's elliptic cone that is a symmetry of the world: the speed is the same.
     """
 
     time_step_s: Annotated[Positive, Field(le=1.0 / 240.0 + 1e-12)] = 1.0 / 250.0

@@ -140,7 +140,12 @@ def test_cancel_a_running_run(
         started = time.monotonic()
         wait_status(store, run.id, {CANCELLED}, timeout_s=10)
         assert time.monotonic() - started < 5
-        assert scheduler.active_run_ids() == [] or run.id not in scheduler.active_run_ids()
+        # The run's thread records the end, then leaves the scheduler's active set: give it
+        # a moment (a fresh-clone CI run once saw the store ahead of the set).
+        deadline = time.monotonic() + 2.0
+        while run.id in scheduler.active_run_ids() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert run.id not in scheduler.active_run_ids()
     finally:
         scheduler.stop()
     assert 1 <= store.get_run(run.id).generation < 200

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pytest
@@ -163,7 +163,7 @@ def test_with_coulomb_friction_a_gait_goes_as_far_whichever_way_it_starts():
     snake = load_robot("Kusanagi-3")
     gait = wave_gait(snake, 60.0, 0.0, 120.0)
 
-    def distances(cone: str) -> list[float]:
+    def distances(cone: Literal["elliptic", "pyramidal"]) -> list[float]:
         return [
             evaluate_gait(
                 snake,
@@ -171,7 +171,7 @@ def test_with_coulomb_friction_a_gait_goes_as_far_whichever_way_it_starts():
                 1.0,
                 time_s=3.0,
                 engine="mujoco",
-                settings=SimSettings(mujoco_cone=cone, seed=seed),  # type: ignore[arg-type]
+                settings=SimSettings(mujoco_cone=cone, seed=seed),
             ).distance_m
             for seed in (None, 7)
         ]
