@@ -47,7 +47,7 @@ FIDELITY_TIME_S = 10.0
 #: (measured, docs/performance.md), more than the 15 % the check allows. The cycle
 #: point is what varies in MuJoCo: its elliptic friction cone is the same in every
 #: direction, and the robot settles to the same rest pose from any drop, so a shifted
-#: or turned drop gives the same speed to 1e-13.
+#: or turned drop gives the same speed to 1e-13 (a higher one to 1e-6).
 FIDELITY_STARTS: tuple[tuple[int, float], ...] = ((1, 0.0), (2, 1.0 / 3.0), (3, 2.0 / 3.0))
 
 
