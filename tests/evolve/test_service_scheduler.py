@@ -35,6 +35,8 @@ from hormodular.evolve.service.store import (
     StoreUnavailable,
 )
 
+from .test_service_runs import wait_for
+
 
 def negative_sphere(task: EvaluationTask) -> float:
     """Higher is better: 10 − |genes − 0.3|², a little slow so that runs overlap."""
@@ -142,10 +144,7 @@ def test_cancel_a_running_run(
         assert time.monotonic() - started < 5
         # The run's thread records the end, then leaves the scheduler's active set: give it
         # a moment (a fresh-clone CI run once saw the store ahead of the set).
-        deadline = time.monotonic() + 2.0
-        while run.id in scheduler.active_run_ids() and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert run.id not in scheduler.active_run_ids()
+        wait_for(lambda: run.id not in scheduler.active_run_ids(), timeout_s=2.0, every_s=0.01)
     finally:
         scheduler.stop()
     assert 1 <= store.get_run(run.id).generation < 200

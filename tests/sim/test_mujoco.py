@@ -16,7 +16,7 @@ from hormodular.cad import builtin_servos, load_servo
 from hormodular.controller import RobotInterface
 from hormodular.robots import bundled_robot_names, load_robot
 from hormodular.sim.assembly import assemble
-from hormodular.sim.episode import evaluate_gait
+from hormodular.sim.episode import cached_simulated_robot, evaluate_gait
 from hormodular.sim.gaits import wave_gait
 from hormodular.sim.geometry import geometry_for
 from hormodular.sim.merging import hidden_pairs, rigid_groups
@@ -216,16 +216,19 @@ def test_one_body_per_half_welded_is_the_same_robot():
     text = mjcf_text(assemble(quad, geometry_for("futaba3003s")), merged=False)
     assert text.count("<body ") == 2 * quad.module_count
     assert text.count('type="hinge"') == quad.module_count
+    settings = [SimSettings(merge_fixed_links=m) for m in (True, False)]
+    # The engines evaluate_gait below reuses: each model is compiled once.
     merged, welded = (
-        MujocoRobot(quad, settings=SimSettings(merge_fixed_links=m)) for m in (True, False)
+        cached_simulated_robot(quad, engine="mujoco", servo="futaba3003s", settings=s)
+        for s in settings
     )
+    merged.reset()
+    welded.reset()
     np.testing.assert_allclose(welded.centre_of_mass(), merged.centre_of_mass(), atol=1e-6)
     np.testing.assert_allclose(welded.joint_angles(), merged.joint_angles(), atol=0.01)
     gait = wave_gait(quad, 40.0, 0.0, 90.0)
     speeds = [
-        evaluate_gait(
-            quad, gait, 1.0, time_s=5.0, engine="mujoco", settings=SimSettings(merge_fixed_links=m)
-        ).speed_cm_s
-        for m in (True, False)
+        evaluate_gait(quad, gait, 1.0, time_s=5.0, engine="mujoco", settings=s).speed_cm_s
+        for s in settings
     ]
     assert speeds[1] == pytest.approx(speeds[0], rel=0.05)
